@@ -1,0 +1,505 @@
+/* ----------------------------------------------------------------------
+   Sub-particle DEM toolkit: contact model hooke/bond
+
+   Sub-spheres of one agglomerate are held by breakable adhesive bonds
+   (Powder Technology 320 (2017) 586-593, section 2.1, eq. 1-5):
+
+     bonded pair     normal:      F_N = K_N (d0 - r) - C_N v_n, carries tension
+                                  until the elastic tension K_N (r - d0) > R_NB
+                     tangential:  Cundall-Strack spring K_T, limit mu F_N + R_TB;
+                                  beyond it the bond breaks and F_T = mu F_N
+                     rotation:    rolling and twisting springs (bond resistance)
+     unbonded pair   Hooke spring-dashpot without tension, Coulomb friction mu F_N
+
+   temperatureFactor F multiplies K_N, K_T, R_NB, R_TB and mu together
+   (the paper's Table 2), evaluated every step.
+
+   The whole pair law lives in this one normal model (used with tangential
+   and rolling models off) because a bond acts both when the spheres overlap
+   (surfacesIntersect) and when they are pulled apart (surfacesClose), and
+   the stock tangential/rolling models clear their history and cap friction
+   at mu |F_N| there. Documentation: plugin/doc/hooke_bond.md
+
+   Distributed under the GNU General Public License, version 2 or later,
+   as LIGGGHTS itself.
+------------------------------------------------------------------------- */
+
+#ifdef NORMAL_MODEL
+NORMAL_MODEL(HOOKE_BOND,hooke/bond,20)
+#else
+#ifndef NORMAL_MODEL_HOOKE_BOND_H_
+#define NORMAL_MODEL_HOOKE_BOND_H_
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <mpi.h>
+#include "contact_models.h"
+#include "normal_model_base.h"
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "fix_property_atom.h"
+#include "force.h"
+#include "input.h"
+#include "modify.h"
+#include "neighbor.h"
+#include "update.h"
+#include "variable.h"
+#include "hooke_bond_parameters.h"
+
+namespace LIGGGHTS {
+namespace ContactModels
+{
+  template<>
+  class NormalModel<HOOKE_BOND> : public NormalModelBase
+  {
+    // bond state kept in the contact history (slot 0)
+    enum { UNBONDED = 0, BONDED = 1, BROKEN_TENSION = 2, BROKEN_SHEAR = 3 };
+
+  public:
+    NormalModel(LAMMPS * lmp, IContactHistorySetup * hsetup, class ContactModelBase * c) :
+      NormalModelBase(lmp, hsetup, c),
+      k_n(NULL), k_t(NULL), gamma_n(NULL), gamma_t(NULL), coeff_frict(NULL),
+      strength_n(NULL), strength_t(NULL),
+      tangential_damping(true), absolute_damping(false), damping_follows_factor(true),
+      bond_reference_formation(false), healing(false),
+      factor_setting(1.0), bond_form_until_setting(0.0), bond_gap_setting(0.0),
+      roll_factor_setting(0.25), twist_factor_setting(0.5), max_overlap_setting(0.5),
+      factor(1.0), factor_var(-1), bond_form_until(0), bond_gap(0.0),
+      roll_factor(0.25), twist_factor(0.5), max_overlap(0.5), forming(false),
+      fix_agglomerate(NULL), fix_broken(NULL), fix_intact(NULL),
+      fix_broken_tension(NULL), fix_broken_shear(NULL),
+      m_min(0.0), kn_max(0.0), kt_max(0.0), dt_crit_base(0.0)
+    {
+      if (c->is_wall())
+        error->all(FLERR, "model hooke/bond bonds sub-particles to each other and cannot be used "
+                          "on a fix wall/gran; give the wall 'model hooke/stiffness tangential history'");
+      factor_name[0] = '\0';
+      h_state  = hsetup->add_history_value("bond_state", "0");
+      h_shear  = hsetup->add_history_value("bond_shear_x", "1");
+                 hsetup->add_history_value("bond_shear_y", "1");
+                 hsetup->add_history_value("bond_shear_z", "1");
+      h_roll   = hsetup->add_history_value("bond_roll_x", "1");
+                 hsetup->add_history_value("bond_roll_y", "1");
+                 hsetup->add_history_value("bond_roll_z", "1");
+      h_twist  = hsetup->add_history_value("bond_twist", "0");
+      h_length = hsetup->add_history_value("bond_length", "0");
+    }
+
+    void registerSettings(Settings & settings)
+    {
+      settings.registerOnOff("tangential_damping", tangential_damping, true);
+      settings.registerOnOff("absolute_damping", absolute_damping, false);
+      settings.registerOnOff("dampingFollowsTemperature", damping_follows_factor, true);
+      settings.registerOnOff("bondReferenceFormation", bond_reference_formation, false);
+      settings.registerOnOff("bondHealing", healing, false);
+      // the numbers are registered so that the parser accepts them; they are read
+      // strictly (and temperatureFactor may name a variable) in postSettings
+      settings.registerDoubleSetting("temperatureFactor", factor_setting, 1.0);
+      settings.registerDoubleSetting("bondFormUntil", bond_form_until_setting, 0.0);
+      settings.registerDoubleSetting("bondGap", bond_gap_setting, 0.0);
+      settings.registerDoubleSetting("rollingStiffnessFactor", roll_factor_setting, 0.25);
+      settings.registerDoubleSetting("twistingStiffnessFactor", twist_factor_setting, 0.5);
+      settings.registerDoubleSetting("maxOverlap", max_overlap_setting, 0.5);
+    }
+
+    inline void postSettings(IContactHistorySetup *, ContactModelBase *)
+    {
+      using namespace LIGGGHTS::HookeBond;
+      // the bond law has its own tangential and rolling parts: stock ones would act twice
+      const char *slots[] = { "tangential", "rolling_friction", "cohesion" };
+      for (int s = 0; s < 3; s++) {
+        const char *v = keyword_value(lmp, slots[s]);
+        if (v && strcmp(v, "off") != 0) {
+          char buf[256];
+          snprintf(buf, sizeof(buf), "model hooke/bond includes its own tangential, rolling and bond laws; "
+                   "remove '%s %s' from pair_style (walls: hooke/stiffness tangential history)", slots[s], v);
+          error->all(FLERR, buf);
+        }
+      }
+      const char *f = keyword_value(lmp, "temperatureFactor");
+      if (f && strncmp(f, "v_", 2) == 0) {
+        snprintf(factor_name, sizeof(factor_name), "%s", f + 2);
+        factor_var = 0;   // resolved in connectToProperties (the variable may come later)
+      } else {
+        factor = number_keyword(lmp, "temperatureFactor", 1.0, 0.0, true, "> 0");
+        factor_var = -1;
+      }
+      const double until = number_keyword(lmp, "bondFormUntil", 0.0, -1.0e18, false, "a time step number");
+      bond_form_until = static_cast<bigint>(floor(until));
+      bond_gap     = number_keyword(lmp, "bondGap", 0.0, 0.0, false, ">= 0 (a fraction of r_i + r_j)");
+      roll_factor  = number_keyword(lmp, "rollingStiffnessFactor", 0.25, 0.0, false, ">= 0");
+      twist_factor = number_keyword(lmp, "twistingStiffnessFactor", 0.5, 0.0, false, ">= 0");
+      max_overlap  = number_keyword(lmp, "maxOverlap", 0.5, 0.0, true, "> 0 (a fraction of the smaller radius)");
+
+      fix_broken         = per_atom_counter("brokenBonds");
+      fix_intact         = per_atom_counter("intactBonds");
+      fix_broken_tension = per_atom_counter("brokenBondsTension");
+      fix_broken_shear   = per_atom_counter("brokenBondsShear");
+    }
+
+    void connectToProperties(PropertyRegistry & registry)
+    {
+      using namespace LIGGGHTS::HookeBond;
+      const char *caller = "model hooke/bond";
+      registry.registerProperty("k_n", &MODEL_PARAMS::createKn);
+      registry.registerProperty("k_t", &MODEL_PARAMS::createKt);
+      registry.registerProperty("coeffFrict", &MODEL_PARAMS::createCoeffFrict);
+      registry.registerProperty("bondNormalStrength", &createBondNormalStrength);
+      registry.registerProperty("bondTangentialStrength", &createBondTangentialStrength);
+      registry.connect("k_n", k_n, caller);
+      registry.connect("k_t", k_t, caller);
+      registry.connect("coeffFrict", coeff_frict, caller);
+      registry.connect("bondNormalStrength", strength_n, caller);
+      registry.connect("bondTangentialStrength", strength_t, caller);
+      if (absolute_damping) {
+        registry.registerProperty("gamman_abs", &MODEL_PARAMS::createGammanAbs);
+        registry.registerProperty("gammat_abs", &MODEL_PARAMS::createGammatAbs);
+        registry.connect("gamman_abs", gamma_n, caller);
+        registry.connect("gammat_abs", gamma_t, caller);
+      } else {
+        registry.registerProperty("gamman", &MODEL_PARAMS::createGamman);
+        registry.registerProperty("gammat", &MODEL_PARAMS::createGammat);
+        registry.connect("gamman", gamma_n, caller);
+        registry.connect("gammat", gamma_t, caller);
+      }
+      if (force->cg_active())
+        error->cg(FLERR, caller);
+
+      const int nt = registry.max_type();
+      check_matrix(lmp, k_n, nt, "kn", 0.0, true, "> 0 (N/m)");
+      check_matrix(lmp, k_t, nt, "kt", 0.0, true, "> 0 (N/m)");
+      check_matrix(lmp, coeff_frict, nt, "coefficientFriction", 0.0, false, ">= 0");
+      check_matrix(lmp, strength_n, nt, "bondNormalStrength", 0.0, false, ">= 0 (N)");
+      check_matrix(lmp, strength_t, nt, "bondTangentialStrength", 0.0, false, ">= 0 (N)");
+      check_matrix(lmp, gamma_n, nt, absolute_damping ? "gamman_abs" : "gamman", 0.0, false, ">= 0");
+      check_matrix(lmp, gamma_t, nt, absolute_damping ? "gammat_abs" : "gammat", 0.0, false, ">= 0");
+
+      kn_max = kt_max = 0.0;
+      double stretch_max = 0.0;   // largest elastic stretch before a tensile break, per radsum
+      const double rmin = registry.min_radius();
+      for (int i = 1; i <= nt; i++)
+        for (int j = 1; j <= nt; j++) {
+          kn_max = fmax(kn_max, k_n[i][j]);
+          kt_max = fmax(kt_max, k_t[i][j]);
+          if (rmin > 0.0) stretch_max = fmax(stretch_max, strength_n[i][j] / k_n[i][j] / (2.0 * rmin));
+        }
+
+      // A bonded pair must get a callback until it breaks: beyond cdf*radsum the pair
+      // is not visited and its history is dropped. Breaking happens at most at a
+      // separation (1 + bondGap + stretch) * radsum; ask for 10 % more.
+      neighbor->register_contact_dist_factor(1.1 * (1.0 + bond_gap + stretch_max));
+
+      if (factor_var >= 0) {
+        factor_var = input->variable->find(factor_name);
+        if (factor_var < 0 || !input->variable->equalstyle(factor_var)) {
+          char buf[256];
+          snprintf(buf, sizeof(buf), "model hooke/bond: temperatureFactor v_%s is not an equal-style variable", factor_name);
+          error->all(FLERR, buf);
+        }
+      }
+
+      fix_agglomerate = static_cast<FixPropertyAtom*>(modify->find_fix_property("agglomerateID", "property/atom", "scalar", 0, 0, caller, false));
+      if (!fix_agglomerate)
+        fix_agglomerate = static_cast<FixPropertyAtom*>(modify->find_fix_property("bond_random_id", "property/atom", "scalar", 0, 0, caller, false));
+      if (!fix_agglomerate && bond_form_until >= update->ntimestep)
+        error->all(FLERR, "model hooke/bond: no agglomerate identity; define 'fix agglomerateID all property/atom "
+                          "agglomerateID scalar yes yes no 0' (communicated to ghosts) or insert with "
+                          "'fix particletemplate/multiplespheres ... bonded yes'");
+      if (fix_agglomerate && fix_agglomerate->comm_forward == 0)
+        error->all(FLERR, "model hooke/bond: the agglomerate id property must be communicated to ghost atoms "
+                          "(fix property/atom ... scalar yes yes no ...)");
+    }
+
+    inline double stressStrainExponent() { return 1.; }
+
+    // Once per force evaluation: temperature factor, counters, time-step check, ghost ids.
+    void beginPass(SurfacesIntersectData & sidata, ForceData&, ForceData&)
+    {
+      if (factor_var >= 0) {
+        factor = input->variable->compute_equal(factor_var);
+        if (!(factor > 0.0) || !std::isfinite(factor)) {
+          char buf[256];
+          snprintf(buf, sizeof(buf), "model hooke/bond: temperatureFactor v_%s = %g at step " BIGINT_FORMAT "; it must be > 0",
+                   factor_name, factor, update->ntimestep);
+          error->all(FLERR, buf);
+        }
+      }
+      if (!sidata.computeflag) return;
+      forming = bond_form_until >= update->ntimestep;
+      if (forming && neighbor->ago == 0 && fix_agglomerate) fix_agglomerate->do_forward_comm();
+      if (update->setupflag || (dt_crit_base == 0.0 && neighbor->ago == 0)) setup_timestep_check();
+      check_timestep();
+      double *intact = fix_intact->vector_atom;
+      const int nlocal = atom->nlocal;
+      for (int i = 0; i < nlocal; i++) intact[i] = 0.0;
+    }
+    void endPass(SurfacesIntersectData&, ForceData&, ForceData&) {}
+
+    inline void surfacesIntersect(SurfacesIntersectData & sidata, ForceData & i_forces, ForceData & j_forces)
+    {
+      pair_force(sidata, true, i_forces, j_forces);
+    }
+
+    inline void surfacesClose(SurfacesCloseData & scdata, ForceData & i_forces, ForceData & j_forces)
+    {
+      if (!scdata.contact_history) return;
+      const int state = static_cast<int>(scdata.contact_history[h_state]);
+      if (state == BONDED || (forming && state == UNBONDED)) {
+        pair_force(scdata, false, i_forces, j_forces);
+      } else if (state == UNBONDED || healing) {
+        // an unbonded pair apart: no force, forget it
+        if (scdata.contact_flags) *scdata.contact_flags &= ~CONTACT_NORMAL_MODEL;
+        double *hist = scdata.contact_history;
+        hist[h_shear] = hist[h_shear + 1] = hist[h_shear + 2] = 0.0;
+      } else if (scdata.contact_flags) {
+        // broken pair apart: keep the record while it stays in range, so it cannot re-bond
+        *scdata.contact_flags |= CONTACT_NORMAL_MODEL;
+      }
+    }
+
+  private:
+    FixPropertyAtom *per_atom_counter(const char *name)
+    {
+      FixPropertyAtom *fix = static_cast<FixPropertyAtom*>(modify->find_fix_property(name, "property/atom", "scalar", 0, 0, "model hooke/bond", false));
+      if (fix) return fix;
+      const char *fixarg[] = { name, "all", "property/atom", name, "scalar", "yes", "no", "no", "0." };
+      return modify->add_fix_property_atom(9, const_cast<char**>(fixarg), "model hooke/bond");
+    }
+
+    // Smallest mass (global), for the stability limit. Collective: called in setup.
+    void setup_timestep_check()
+    {
+      double mloc = 1.0e300;
+      const int nlocal = atom->nlocal;
+      for (int i = 0; i < nlocal; i++)
+        mloc = fmin(mloc, atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]]);
+      MPI_Allreduce(&mloc, &m_min, 1, MPI_DOUBLE, MPI_MIN, world);
+      // stiffest mode: normal spring, or the tangential spring acting on the rotation
+      // of a sphere (lever r, I = 2/5 m r^2: stiffness 2.5 kt on the mass scale)
+      const double k = fmax(kn_max, 2.5 * kt_max);
+      dt_crit_base = (m_min < 1.0e300 && k > 0.0) ? sqrt(m_min / k) : 0.0;
+      if (comm->me == 0 && dt_crit_base > 0.0) {
+        char buf[256];
+        snprintf(buf, sizeof(buf), "model hooke/bond: stability limit dt_crit = sqrt(m_min/k_max) = %g s at temperatureFactor %g; time step %g s = %.3g dt_crit\n",
+                 dt_crit_base / sqrt(factor), factor, update->dt, update->dt * sqrt(factor) / dt_crit_base);
+        if (screen) fputs(buf, screen);
+        if (logfile) fputs(buf, logfile);
+      }
+    }
+
+    inline void check_timestep()
+    {
+      if (dt_crit_base <= 0.0) return;
+      const double dt_crit = dt_crit_base / sqrt(factor);
+      if (update->dt > dt_crit) {
+        char buf[512];
+        snprintf(buf, sizeof(buf), "model hooke/bond: time step %g s exceeds the stability limit dt_crit = sqrt(m_min/k_max) = %g s "
+                 "(m_min %g kg, k_max %g N/m incl. temperatureFactor %g) at step " BIGINT_FORMAT "; use timestep <= %g (0.1 dt_crit recommended)",
+                 update->dt, dt_crit, m_min, fmax(kn_max, 2.5 * kt_max) * factor, factor, update->ntimestep, dt_crit, 0.1 * dt_crit);
+        error->all(FLERR, buf);
+      }
+    }
+
+    inline bool same_agglomerate(int i, int j) const
+    {
+      if (!fix_agglomerate) return false;
+      const double ai = fix_agglomerate->vector_atom[i];
+      return ai > 0.0 && ai == fix_agglomerate->vector_atom[j];
+    }
+
+    inline void count(FixPropertyAtom *fix, int i, int j)
+    {
+      fix->vector_atom[i] += 1.0;
+      if (j < atom->nlocal) fix->vector_atom[j] += 1.0;
+    }
+
+    void blow_up(const SurfacesCloseData &d, const char *what, double value)
+    {
+      char buf[512];
+      snprintf(buf, sizeof(buf), "model hooke/bond: unstable at step " BIGINT_FORMAT ": %s = %g between atoms %d and %d "
+               "(radii %g %g m). The time step (%g s) is too large for the stiffness or the load is too high; "
+               "reduce the time step or raise maxOverlap (now %g)",
+               update->ntimestep, what, value, atom->tag[d.i], atom->tag[d.j], d.radi, d.radj, update->dt, max_overlap);
+      error->one(FLERR, buf);
+    }
+
+    // The pair law, for touching (surfacesIntersect) and separated (surfacesClose)
+    // pairs alike. Geometry is recomputed from positions: in surfacesClose the
+    // geometric fields of the data structure belong to another pair.
+    void pair_force(SurfacesCloseData & d, const bool touching, ForceData & fi, ForceData & fj)
+    {
+      double * const hist = d.contact_history;
+      const int i = d.i, j = d.j, itype = d.itype, jtype = d.jtype;
+      const bool update_state = d.computeflag;
+      const bool update_springs = d.computeflag && d.shearupdate;
+      if (!(d.rsq < 1.0e300)) blow_up(d, "squared distance", d.rsq);
+
+      int state = static_cast<int>(hist[h_state]);
+      const double r = sqrt(d.rsq);
+      const double rinv = 1.0 / r;
+      const double en0 = d.delta[0] * rinv, en1 = d.delta[1] * rinv, en2 = d.delta[2] * rinv;
+      const double radsum = d.radsum;
+
+      // bond formation (only while formation is on, never for a broken pair)
+      if (state != BONDED && update_state && forming && (state == UNBONDED || healing)
+          && r <= (1.0 + bond_gap) * radsum && same_agglomerate(i, j)) {
+        state = BONDED;
+        hist[h_state] = BONDED;
+        hist[h_length] = bond_reference_formation ? r : radsum;
+        for (int k = 0; k < 3; k++) hist[h_shear + k] = hist[h_roll + k] = 0.0;
+        hist[h_twist] = 0.0;
+      }
+      if (state != BONDED && !touching) {
+        // formation window open but no bond made: a separated unbonded pair
+        if (d.contact_flags && state == UNBONDED) *d.contact_flags &= ~CONTACT_NORMAL_MODEL;
+        return;
+      }
+      if (d.contact_flags) *d.contact_flags |= CONTACT_NORMAL_MODEL;
+      d.has_force_update = true;
+
+      // masses, coefficients (scaled by the temperature factor)
+      double **omega = atom->omega;
+      const double mi = atom->rmass ? atom->rmass[i] : atom->mass[itype];
+      const double mj = atom->rmass ? atom->rmass[j] : atom->mass[jtype];
+      const double meff = mi * mj / (mi + mj);
+      const double F = factor;
+      const double kn = F * k_n[itype][jtype];
+      const double kt = F * k_t[itype][jtype];
+      const double mu = F * coeff_frict[itype][jtype];
+      const double gscale = damping_follows_factor ? sqrt(F) : 1.0;
+      const double gamman = gscale * (absolute_damping ? gamma_n[itype][jtype] : meff * gamma_n[itype][jtype]);
+      const double gammat = tangential_damping ? gscale * (absolute_damping ? gamma_t[itype][jtype] : meff * gamma_t[itype][jtype]) : 0.0;
+
+      // relative velocity at the contact point
+      const double *vi = d.v_i, *vj = d.v_j, *wi = omega[i], *wj = omega[j];
+      const double vr0 = vi[0] - vj[0], vr1 = vi[1] - vj[1], vr2 = vi[2] - vj[2];
+      const double vn = vr0 * en0 + vr1 * en1 + vr2 * en2;
+      const double deltan = radsum - r;                 // overlap (< 0: apart)
+      const double cri = d.radi - 0.5 * deltan, crj = d.radj - 0.5 * deltan;
+      const double wr0 = (cri * wi[0] + crj * wj[0]) * rinv;
+      const double wr1 = (cri * wi[1] + crj * wj[1]) * rinv;
+      const double wr2 = (cri * wi[2] + crj * wj[2]) * rinv;
+      const double *dx = d.delta;
+      const double vt0 = vr0 - vn * en0 - (dx[2] * wr1 - dx[1] * wr2);
+      const double vt1 = vr1 - vn * en1 - (dx[0] * wr2 - dx[2] * wr0);
+      const double vt2 = vr2 - vn * en2 - (dx[1] * wr0 - dx[0] * wr1);
+
+      if (touching && deltan > max_overlap * fmin(d.radi, d.radj))
+        blow_up(d, "overlap/min radius", deltan / fmin(d.radi, d.radj));
+
+      // tangential spring: increment, then keep it in the tangent plane
+      double * const shear = &hist[h_shear];
+      if (update_springs) {
+        const double dt = update->dt;
+        shear[0] += vt0 * dt; shear[1] += vt1 * dt; shear[2] += vt2 * dt;
+        const double sn = shear[0] * en0 + shear[1] * en1 + shear[2] * en2;
+        shear[0] -= sn * en0; shear[1] -= sn * en1; shear[2] -= sn * en2;
+      }
+      double Ft0 = -kt * shear[0], Ft1 = -kt * shear[1], Ft2 = -kt * shear[2];
+      const double Ft_el = kt * sqrt(shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2]);
+
+      double Fn;
+      if (state == BONDED) {
+        const double Fn_el = kn * (hist[h_length] - r);   // > 0 compression, < 0 tension
+        const double RNB = F * strength_n[itype][jtype];
+        const double RTB = F * strength_t[itype][jtype];
+        if (-Fn_el > RNB) state = BROKEN_TENSION;                 // eq. 4: tension beyond R_NB
+        else if (Ft_el > mu * Fn_el + RTB) state = BROKEN_SHEAR;  // eq. 5: beyond mu F_N + R_TB
+        if (state != BONDED) {
+          if (update_state) {
+            hist[h_state] = state;
+            count(fix_broken, i, j);
+            count(state == BROKEN_TENSION ? fix_broken_tension : fix_broken_shear, i, j);
+          }
+          if (!touching) {   // apart: the broken pair carries nothing
+            if (update_springs) shear[0] = shear[1] = shear[2] = 0.0;
+            d.has_force_update = false;
+            return;
+          }
+        } else {
+          Fn = Fn_el - gamman * vn;
+          Ft0 -= gammat * vt0; Ft1 -= gammat * vt1; Ft2 -= gammat * vt2;
+          if (update_state) count(fix_intact, i, j);
+          bond_moments(hist, en0, en1, en2, wi, wj, kn, kt, gamman, gammat, fmin(d.radi, d.radj), update_springs, fi, fj);
+        }
+      }
+      if (state != BONDED) {
+        // unbonded contact: Hooke without tension, Coulomb friction
+        Fn = kn * deltan - gamman * vn;
+        if (Fn < 0.0) Fn = 0.0;
+        const double limit = mu * Fn;
+        if (Ft_el > limit) {
+          const double ratio = Ft_el > 0.0 ? limit / Ft_el : 0.0;
+          Ft0 *= ratio; Ft1 *= ratio; Ft2 *= ratio;
+          if (update_springs && kt > 0.0) { shear[0] = -Ft0 / kt; shear[1] = -Ft1 / kt; shear[2] = -Ft2 / kt; }
+        } else {
+          Ft0 -= gammat * vt0; Ft1 -= gammat * vt1; Ft2 -= gammat * vt2;
+        }
+      }
+
+      // forces and the torques of the tangential force
+      const double F0 = Fn * en0 + Ft0, F1 = Fn * en1 + Ft1, F2 = Fn * en2 + Ft2;
+      fi.delta_F[0] += F0; fi.delta_F[1] += F1; fi.delta_F[2] += F2;
+      fj.delta_F[0] -= F0; fj.delta_F[1] -= F1; fj.delta_F[2] -= F2;
+      const double t0 = en1 * Ft2 - en2 * Ft1, t1 = en2 * Ft0 - en0 * Ft2, t2 = en0 * Ft1 - en1 * Ft0;
+      fi.delta_torque[0] -= cri * t0; fi.delta_torque[1] -= cri * t1; fi.delta_torque[2] -= cri * t2;
+      fj.delta_torque[0] -= crj * t0; fj.delta_torque[1] -= crj * t1; fj.delta_torque[2] -= crj * t2;
+    }
+
+    // Bond resistance to relative rotation: rolling (tangent plane) and twisting
+    // (about the normal) springs with dashpots, k_roll = rollingStiffnessFactor*kn*a^2,
+    // k_twist = twistingStiffnessFactor*kt*a^2, a = the smaller radius (a beam of the
+    // sphere's cross-section: kn a^2/4 in bending, kt a^2/2 in torsion by default).
+    inline void bond_moments(double *hist, double en0, double en1, double en2,
+                             const double *wi, const double *wj, double kn, double kt,
+                             double gamman, double gammat, double a, bool update_springs,
+                             ForceData & fi, ForceData & fj)
+    {
+      const double a2 = a * a;
+      const double kr = roll_factor * kn * a2, gr = roll_factor * gamman * a2;
+      const double kw = twist_factor * kt * a2, gw = twist_factor * gammat * a2;
+      const double w0 = wi[0] - wj[0], w1 = wi[1] - wj[1], w2 = wi[2] - wj[2];
+      const double wn = w0 * en0 + w1 * en1 + w2 * en2;
+      const double wr0 = w0 - wn * en0, wr1 = w1 - wn * en1, wr2 = w2 - wn * en2;
+      double * const roll = &hist[h_roll];
+      if (update_springs) {
+        const double dt = update->dt;
+        roll[0] += wr0 * dt; roll[1] += wr1 * dt; roll[2] += wr2 * dt;
+        const double rn = roll[0] * en0 + roll[1] * en1 + roll[2] * en2;
+        roll[0] -= rn * en0; roll[1] -= rn * en1; roll[2] -= rn * en2;
+        hist[h_twist] += wn * dt;
+      }
+      const double mt = -(kw * hist[h_twist] + gw * wn);
+      const double M0 = -(kr * roll[0] + gr * wr0) + mt * en0;
+      const double M1 = -(kr * roll[1] + gr * wr1) + mt * en1;
+      const double M2 = -(kr * roll[2] + gr * wr2) + mt * en2;
+      fi.delta_torque[0] += M0; fi.delta_torque[1] += M1; fi.delta_torque[2] += M2;
+      fj.delta_torque[0] -= M0; fj.delta_torque[1] -= M1; fj.delta_torque[2] -= M2;
+    }
+
+    // coefficients (per type pair)
+    double **k_n, **k_t, **gamma_n, **gamma_t, **coeff_frict, **strength_n, **strength_t;
+    // on/off settings
+    bool tangential_damping, absolute_damping, damping_follows_factor, bond_reference_formation, healing;
+    // raw numeric settings (parsed again strictly in postSettings)
+    double factor_setting, bond_form_until_setting, bond_gap_setting;
+    double roll_factor_setting, twist_factor_setting, max_overlap_setting;
+    // effective settings
+    double factor;
+    int factor_var;
+    char factor_name[128];
+    bigint bond_form_until;
+    double bond_gap, roll_factor, twist_factor, max_overlap;
+    bool forming;
+    // history offsets
+    int h_state, h_shear, h_roll, h_twist, h_length;
+    // per-atom properties
+    FixPropertyAtom *fix_agglomerate, *fix_broken, *fix_intact, *fix_broken_tension, *fix_broken_shear;
+    // stability limit
+    double m_min, kn_max, kt_max, dt_crit_base;
+  };
+}
+}
+#endif // NORMAL_MODEL_HOOKE_BOND_H_
+#endif

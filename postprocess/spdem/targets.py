@@ -1,0 +1,54 @@
+"""The paper's numbers that the project reproduces, in SI units.
+
+Source: "Simulation of Particle Deformation within a Compressed Packed Bed", Powder
+Technology 320 (2017) 586-593, as collected in the project's notes on paper targets
+(sections 3.1, 3.2, 2.3 and 4 of the paper). Figure 11 has no numeric table in the text,
+so final porosity versus load is compared by trend only.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+__all__ = ["PaperTargets", "PAPER"]
+
+
+@dataclass(frozen=True)
+class PaperTargets:
+    """Reference values from the paper (SI units, strain as a fraction)."""
+
+    # Tensile test (section 3.1): cylinder R = 5.5 mm, L = 77 mm, 5250 sub-particles.
+    tensile_yield_stress: float = 1.4e5
+    tensile_max_stress: float = 4.9e5
+    tensile_strain_at_max: float = 0.030
+    tensile_elongation: float = 0.06
+    tensile_coordination: float = 5.26
+    tensile_radius: float = 0.0055
+    tensile_length: float = 0.077
+    # Uniaxial compression (section 3.2): sphere R = 7.5 mm, 1268 sub-particles.
+    compression_plateau_stress: float = 5.5e5
+    compression_coordination: float = 5.27
+    compression_radius: float = 0.0075
+    # Packed bed (sections 2.3, 4).
+    bed_n_agglomerates: int = 136
+    bed_agglomerate_radius: float = 5.5e-3
+    bed_cylinder_radius: float = 0.0255
+    bed_initial_porosity: float = 0.41
+    # Table 1.
+    sub_particle_radius: float = 5.5e-4
+    time_step: float = 1e-7
+
+    @property
+    def tensile_area0(self) -> float:
+        """Original cross-section of the tensile cylinder, pi R^2 (m^2)."""
+        return math.pi * self.tensile_radius**2
+
+    @property
+    def compression_area0(self) -> float:
+        """Original (equatorial) cross-section of the compressed sphere, pi R^2 (m^2)."""
+        return math.pi * self.compression_radius**2
+
+
+#: The values of the paper.
+PAPER = PaperTargets()
