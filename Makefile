@@ -1,0 +1,48 @@
+# Sub-particle DEM toolkit: top-level targets.
+#   make test      build what is missing, run the whole suite (README command 2)
+#   make demo      the reduced-scale reproduction of the paper (README command 1)
+#   make liggghts  build/bin/liggghts: LIGGGHTS 3.8.0 (Open MPI) with plugin/ compiled in
+#   make venv      .venv with the pinned Python packages and postprocess/ installed
+#   make decks     re-render decks/ from templates/
+#   make validate  long validation runs -> docs/validation.md (not part of the suite)
+#   make bench     benchmarks -> docs/performance.md (not part of the suite)
+SHELL := /bin/bash
+PY    := .venv/bin/python
+LMP   := build/bin/liggghts
+PLUGIN_FILES := $(wildcard plugin/*.h plugin/*.cpp)
+BUILD_INPUTS := $(PLUGIN_FILES) $(wildcard patches/*.patch) build-config/Makefile.subparticle \
+                build-config/style_contact_model.whitelist scripts/build-liggghts.sh
+
+.PHONY: all liggghts venv test test-fast demo decks validate bench clean
+
+all: liggghts venv
+
+liggghts: $(LMP)
+$(LMP): $(BUILD_INPUTS)
+	bash scripts/build-liggghts.sh
+
+venv: .venv/.installed
+.venv/.installed: postprocess/requirements.txt postprocess/pyproject.toml scripts/make-venv.sh
+	bash scripts/make-venv.sh
+	touch $@
+
+test: liggghts venv
+	$(PY) -m pytest tests -q -ra
+
+test-fast: liggghts venv
+	$(PY) -m pytest tests -q -ra -m "not slow"
+
+decks: venv
+	$(PY) -m spdem.scenes.render_defaults
+
+demo: liggghts venv
+	bash scripts/demo.sh
+
+validate: liggghts venv
+	bash scripts/validate.sh
+
+bench: liggghts venv
+	bash scripts/bench.sh
+
+clean:
+	rm -rf build .venv results

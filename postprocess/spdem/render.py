@@ -1,0 +1,231 @@
+"""Headless pictures of particle frames with pyvista (EGL offscreen, no display needed).
+
+* :func:`render_frame`: one frame to a PNG, spheres of true radius coloured by a column;
+* :func:`render_series`: one PNG per frame with a style shared over the series (same
+  camera and colour range, see :func:`spdem.render_style.fit_style`);
+* :func:`render_panels`: several frames side by side in one picture (Figure 9);
+* :func:`render_agglomerate_series`: one agglomerate, by id, taken from several frames
+  (e.g. the final frames of runs at different loads) and shown side by side with one
+  scale, each panel centred on the agglomerate (Figure 10);
+* :func:`pick_central_agglomerate`: the agglomerate nearest the middle of the bed.
+
+Up to ``style.glyph_max`` particles are sphere glyphs; more are drawn as
+``points_gaussian`` sphere splats scaled by the radius column, which renders the
+paper's 68,000-particle bed in a few seconds on a CPU (Mesa llvmpipe).
+
+``VTK_DEFAULT_OPENGL_WINDOW`` is set to ``vtkEGLRenderWindow`` (unless already set)
+before pyvista is imported, and pyvista is switched to off-screen rendering.
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
+
+from collections.abc import Sequence  # noqa: E402
+from dataclasses import replace  # noqa: E402
+from functools import lru_cache  # noqa: E402
+from os import PathLike  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
+import pyvista as pv  # noqa: E402
+from tqdm import tqdm  # noqa: E402
+
+from .dump import Frame  # noqa: E402
+from .errors import SpdemInputError  # noqa: E402
+from .render_style import RenderStyle, camera_for_bounds, categorical_colors, fit_style, frames_bounds  # noqa: E402
+
+pv.OFF_SCREEN = True
+
+__all__ = [
+    "offscreen_available",
+    "pick_central_agglomerate",
+    "render_agglomerate_series",
+    "render_frame",
+    "render_panels",
+    "render_series",
+]
+
+AGGLOMERATE_COLUMN = "f_agglomerateID"
+StrPath = str | PathLike[str]
+
+
+@lru_cache(maxsize=1)
+def offscreen_available() -> tuple[bool, str]:
+    """(True, "") if an offscreen picture can be made here, else (False, the reason)."""
+    try:
+        plotter = pv.Plotter(off_screen=True, window_size=(32, 32))
+        plotter.add_mesh(pv.Sphere())
+        image = plotter.screenshot(return_img=True)
+        plotter.close()
+    except Exception as exc:  # any VTK/EGL failure means: no offscreen context
+        return False, f"pyvista cannot create an offscreen OpenGL context: {exc}"
+    if image is None or image.size == 0:
+        return False, "pyvista returned an empty offscreen image"
+    return True, ""
+
+
+def _add_particles(plotter: pv.Plotter, frame: Frame, style: RenderStyle) -> None:
+    """Add the frame's spheres, coloured per ``style``, to the active renderer."""
+    if frame.natoms == 0:
+        return
+    cloud = pv.PolyData(np.ascontiguousarray(frame.positions, dtype=np.float64))
+    radius = frame.columns.get(style.radius_column)
+    cloud["radius"] = (
+        np.full(frame.natoms, style.default_radius) if radius is None else np.asarray(radius, dtype=np.float64)
+    )
+    kwargs: dict[str, object] = {}
+    if style.color_by is None:
+        kwargs["color"] = "lightgray"
+    elif style.is_categorical():
+        cloud["rgb"] = categorical_colors(frame.column(style.color_by), style.colormap())
+        kwargs.update(scalars="rgb", rgb=True)
+    else:
+        cloud["values"] = np.asarray(frame.column(style.color_by), dtype=np.float64)
+        kwargs.update(
+            scalars="values",
+            cmap=style.colormap(),
+            clim=style.clim,
+            show_scalar_bar=style.scalar_bar,
+            scalar_bar_args={"title": style.color_by, "color": "black", "vertical": True,
+                             "position_x": 0.86, "position_y": 0.25, "height": 0.5, "width": 0.08},
+        )
+    if frame.natoms <= style.glyph_max:
+        res = style.sphere_resolution
+        sphere = pv.Sphere(radius=1.0, theta_resolution=res, phi_resolution=res)
+        glyphs = cloud.glyph(geom=sphere, scale="radius", orient=False)
+        plotter.add_mesh(glyphs, smooth_shading=True, **kwargs)
+    else:
+        actor = plotter.add_mesh(
+            cloud, style="points_gaussian", emissive=False, render_points_as_spheres=True, **kwargs
+        )
+        actor.mapper.scale_array = "radius"
+
+
+def _finish(plotter: pv.Plotter, out: Path) -> np.ndarray:
+    out.parent.mkdir(parents=True, exist_ok=True)
+    image = plotter.screenshot(str(out), return_img=True)
+    plotter.close()
+    return image
+
+
+def render_frame(frame: Frame, out: StrPath, style: RenderStyle = RenderStyle(), title: str | None = None) -> Path:
+    """Render one frame to the PNG ``out``; returns the path.
+
+    Raises :class:`SpdemInputError` (naming file and column) if ``style.color_by`` is
+    not a column of the frame.
+    """
+    if style.color_by is not None:
+        frame.column(style.color_by)
+    camera = style.camera or camera_for_bounds(
+        frames_bounds([frame], style.radius_column, style.default_radius), style.view, style.window_size
+    )
+    plotter = pv.Plotter(off_screen=True, window_size=list(style.window_size))
+    plotter.set_background(style.background)
+    _add_particles(plotter, frame, style)
+    if title:
+        plotter.add_text(title, position="upper_left", font_size=12, color="black")
+    plotter.camera_position = camera
+    out_path = Path(out)
+    _finish(plotter, out_path)
+    return out_path
+
+
+def render_series(
+    frames: Sequence[Frame],
+    out_dir: StrPath,
+    style: RenderStyle = RenderStyle(),
+    stem: str = "frame",
+    progress: bool = False,
+) -> list[Path]:
+    """One PNG per frame (``OUT/STEM_<timestep>.png``), camera and colours fitted over all frames."""
+    shared = fit_style(frames, style)
+    out = Path(out_dir)
+    return [
+        render_frame(f, out / f"{stem}_{f.timestep:012d}.png", shared, title=f"step {f.timestep}")
+        for f in tqdm(frames, disable=not progress, unit="frame", desc="render")
+    ]
+
+
+def render_panels(
+    frames: Sequence[Frame],
+    out: StrPath,
+    labels: Sequence[str] | None = None,
+    style: RenderStyle = RenderStyle(),
+    centre_each: bool = False,
+) -> Path:
+    """Frames side by side in one PNG, one scale for all.
+
+    The picture is ``len(frames)`` panels of ``style.window_size`` each. With
+    ``centre_each`` each panel's camera is moved onto its own frame's centre (same
+    direction and distance), else all panels share one camera fitted to all frames.
+    """
+    if not frames:
+        raise ValueError("no frames to render")
+    if labels is not None and len(labels) != len(frames):
+        raise ValueError("one label per frame is needed")
+    if centre_each:
+        sizes = np.array([np.ptp(frames_bounds([f], style.radius_column, style.default_radius), axis=1)
+                          for f in frames])
+        half = sizes.max(axis=0) / 2
+        common = camera_for_bounds(np.column_stack([-half, half]), style.view, style.window_size)
+        offset = np.subtract(common[0], common[1])
+    shared = fit_style(frames, replace(style, camera=None if centre_each else style.camera))
+    if centre_each:
+        shared = replace(shared, camera=None)
+    w, h = style.window_size
+    plotter = pv.Plotter(off_screen=True, shape=(1, len(frames)), window_size=[w * len(frames), h], border=False)
+    for k, frame in enumerate(frames):
+        plotter.subplot(0, k)
+        plotter.set_background(style.background)
+        panel_style = replace(shared, scalar_bar=shared.scalar_bar and k == len(frames) - 1)
+        _add_particles(plotter, frame, panel_style)
+        if labels is not None:
+            plotter.add_text(labels[k], position="upper_left", font_size=12, color="black")
+        if centre_each:
+            b = frames_bounds([frame], style.radius_column, style.default_radius)
+            centre = b.mean(axis=1)
+            plotter.camera_position = [tuple(centre + offset), tuple(centre), common[2]]
+        else:
+            plotter.camera_position = shared.camera
+    out_path = Path(out)
+    _finish(plotter, out_path)
+    return out_path
+
+
+def pick_central_agglomerate(frame: Frame, column: str = AGGLOMERATE_COLUMN) -> int:
+    """Id of the agglomerate whose centroid is nearest the centroid of all particles."""
+    ids = np.rint(frame.column(column)).astype(np.int64)
+    pos = frame.positions
+    uniq, inverse = np.unique(ids, return_inverse=True)
+    counts = np.bincount(inverse)
+    centroids = np.column_stack([np.bincount(inverse, weights=pos[:, d]) / counts for d in range(3)])
+    target = pos.mean(axis=0)
+    return int(uniq[np.argmin(((centroids - target) ** 2).sum(axis=1))])
+
+
+def render_agglomerate_series(
+    frames: Sequence[Frame],
+    agglomerate_id: int,
+    out: StrPath,
+    labels: Sequence[str] | None = None,
+    style: RenderStyle | None = None,
+    column: str = AGGLOMERATE_COLUMN,
+) -> Path:
+    """The agglomerate ``agglomerate_id`` from each frame, side by side (the paper's Figure 10).
+
+    Raises :class:`SpdemInputError` if a frame lacks ``column`` or holds no particle of
+    that agglomerate.
+    """
+    parts = []
+    for f in frames:
+        sel = np.rint(f.column(column)).astype(np.int64) == agglomerate_id
+        if not np.any(sel):
+            raise SpdemInputError(
+                f"{f.describe()}: no particle with {column} = {agglomerate_id}", f.source or None, column=column
+            )
+        parts.append(f.select(sel))
+    style = style or RenderStyle(color_by=column, window_size=(400, 400), view="front")
+    return render_panels(parts, out, labels, style, centre_each=True)

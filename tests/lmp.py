@@ -1,0 +1,73 @@
+"""Run LIGGGHTS decks from the tests and read what they print.
+
+`run_deck` copies a deck folder into a scratch directory, writes a wrapper deck that
+sets the requested variables (index variables: the first definition wins, so the
+wrapper's values override the deck's defaults) and includes the deck, runs it with
+1 or N MPI ranks, and returns the run's log text. `read_table` reads the whitespace
+tables that the decks write with `fix print ... title "col col ..."`.
+"""
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+from pathlib import Path
+from typing import Mapping
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+LIGGGHTS = ROOT / "build" / "bin" / "liggghts"
+DECKS = Path(__file__).resolve().parent / "decks"
+
+
+class RunFailed(AssertionError):
+    """A LIGGGHTS run ended with a non-zero exit code."""
+
+    def __init__(self, cmd: list[str], rc: int, out: str) -> None:
+        self.output = out
+        tail = "\n".join(out.splitlines()[-25:])
+        super().__init__(f"{' '.join(cmd)} exited {rc}:\n{tail}")
+
+
+def mpi_prefix(nprocs: int) -> list[str]:
+    if nprocs <= 1:
+        return []
+    extra = ["--allow-run-as-root"] if os.geteuid() == 0 else []
+    return ["mpirun", "-np", str(nprocs), "--oversubscribe", *extra]
+
+
+def quote(value: object) -> str:
+    text = str(value)
+    return f'"{text}"' if (" " in text or text == "") else text
+
+
+def run_deck(deck: str | Path, workdir: Path, variables: Mapping[str, object] | None = None,
+             nprocs: int = 1, timeout: float = 600, source_dir: Path = DECKS,
+             check: bool = True, preamble: str = "") -> str:
+    """Run `deck` (a file name in `source_dir`) in `workdir`; return stdout+stderr.
+
+    `preamble` is input text placed before the variables (e.g. extra variables)."""
+    workdir.mkdir(parents=True, exist_ok=True)
+    for f in Path(source_dir).iterdir():
+        if f.is_file():
+            shutil.copy(f, workdir / f.name)
+    lines = [preamble] if preamble else []
+    lines += [f"variable {k} index {quote(v)}" for k, v in (variables or {}).items()]
+    lines.append(f"include {Path(deck).name}")
+    (workdir / "wrapper.in").write_text("\n".join(lines) + "\n")
+    cmd = [*mpi_prefix(nprocs), str(LIGGGHTS), "-in", "wrapper.in"]
+    env = dict(os.environ, OMPI_MCA_rmaps_base_oversubscribe="1")
+    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout, env=env)
+    out = proc.stdout + proc.stderr
+    (workdir / "run.out").write_text(out)
+    if check and proc.returncode != 0:
+        raise RunFailed(cmd, proc.returncode, out)
+    return out
+
+
+def read_table(path: Path) -> dict[str, np.ndarray]:
+    """Columns of a `fix print` table whose first line holds the column names."""
+    data = np.genfromtxt(path, names=True)
+    data = np.atleast_1d(data)
+    return {name: np.asarray(data[name], dtype=float) for name in data.dtype.names}
