@@ -35,7 +35,14 @@ from tqdm import tqdm  # noqa: E402
 
 from .dump import Frame  # noqa: E402
 from .errors import SpdemInputError  # noqa: E402
-from .render_style import RenderStyle, camera_for_bounds, categorical_colors, fit_style, frames_bounds  # noqa: E402
+from .render_style import (  # noqa: E402
+    RenderStyle,
+    camera_for_style,
+    categorical_colors,
+    fit_style,
+    frames_bounds,
+    sequential_colors,
+)
 
 pv.OFF_SCREEN = True
 
@@ -76,22 +83,17 @@ def _add_particles(plotter: pv.Plotter, frame: Frame, style: RenderStyle) -> Non
     cloud["radius"] = (
         np.full(frame.natoms, style.default_radius) if radius is None else np.asarray(radius, dtype=np.float64)
     )
-    kwargs: dict[str, object] = {}
+    kwargs: dict[str, object] = {"scalars": "rgb", "rgb": True}
     if style.color_by is None:
-        kwargs["color"] = "lightgray"
+        cloud["rgb"] = np.full((frame.natoms, 3), 200, dtype=np.uint8)
     elif style.is_categorical():
         cloud["rgb"] = categorical_colors(frame.column(style.color_by), style.colormap())
-        kwargs.update(scalars="rgb", rgb=True)
     else:
-        cloud["values"] = np.asarray(frame.column(style.color_by), dtype=np.float64)
-        kwargs.update(
-            scalars="values",
-            cmap=style.colormap(),
-            clim=style.clim,
-            show_scalar_bar=style.scalar_bar,
-            scalar_bar_args={"title": style.color_by, "color": "black", "vertical": True,
-                             "position_x": 0.86, "position_y": 0.25, "height": 0.5, "width": 0.08},
-        )
+        values = np.asarray(frame.column(style.color_by), dtype=np.float64)
+        clim = style.clim or (float(values.min()), float(values.max()))
+        cloud["rgb"] = sequential_colors(values, style.colormap(), clim)
+        if style.scalar_bar:
+            _add_scalar_bar(plotter, style.color_by, style.colormap(), clim)
     if frame.natoms <= style.glyph_max:
         res = style.sphere_resolution
         sphere = pv.Sphere(radius=1.0, theta_resolution=res, phi_resolution=res)
@@ -102,6 +104,18 @@ def _add_particles(plotter: pv.Plotter, frame: Frame, style: RenderStyle) -> Non
             cloud, style="points_gaussian", emissive=False, render_points_as_spheres=True, **kwargs
         )
         actor.mapper.scale_array = "radius"
+
+
+def _add_scalar_bar(plotter: pv.Plotter, title: str, cmap: str, clim: tuple[float, float]) -> None:
+    """A vertical colour bar on the right for ``cmap`` over ``clim`` (colours are set directly as RGB)."""
+    lo, hi = clim if clim[1] > clim[0] else (clim[0], clim[0] + 1.0)
+    mapper = pv.DataSetMapper(pv.PolyData())
+    mapper.lookup_table = pv.LookupTable(cmap=cmap, scalar_range=(lo, hi))
+    mapper.scalar_range = (lo, hi)
+    plotter.add_scalar_bar(
+        title=title, mapper=mapper, color="black", vertical=True, fmt="%.3g", n_labels=5,
+        position_x=0.84, position_y=0.2, width=0.07, height=0.6, title_font_size=14, label_font_size=12,
+    )
 
 
 def _finish(plotter: pv.Plotter, out: Path) -> np.ndarray:
@@ -119,8 +133,8 @@ def render_frame(frame: Frame, out: StrPath, style: RenderStyle = RenderStyle(),
     """
     if style.color_by is not None:
         frame.column(style.color_by)
-    camera = style.camera or camera_for_bounds(
-        frames_bounds([frame], style.radius_column, style.default_radius), style.view, style.window_size
+    camera = style.camera or camera_for_style(
+        frames_bounds([frame], style.radius_column, style.default_radius), style
     )
     plotter = pv.Plotter(off_screen=True, window_size=list(style.window_size))
     plotter.set_background(style.background)
@@ -170,8 +184,7 @@ def render_panels(
         sizes = np.array([np.ptp(frames_bounds([f], style.radius_column, style.default_radius), axis=1)
                           for f in frames])
         half = sizes.max(axis=0) / 2
-        common = camera_for_bounds(np.column_stack([-half, half]), style.view, style.window_size)
-        offset = np.subtract(common[0], common[1])
+        common = camera_for_style(np.column_stack([-half, half]), style)  # for a box centred on 0
     shared = fit_style(frames, replace(style, camera=None if centre_each else style.camera))
     if centre_each:
         shared = replace(shared, camera=None)
@@ -187,7 +200,7 @@ def render_panels(
         if centre_each:
             b = frames_bounds([frame], style.radius_column, style.default_radius)
             centre = b.mean(axis=1)
-            plotter.camera_position = [tuple(centre + offset), tuple(centre), common[2]]
+            plotter.camera_position = [tuple(centre + common[0]), tuple(centre + common[1]), common[2]]
         else:
             plotter.camera_position = shared.camera
     out_path = Path(out)

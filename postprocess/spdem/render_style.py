@@ -34,9 +34,12 @@ __all__ = [
     "Camera",
     "RenderStyle",
     "camera_for_bounds",
+    "camera_for_style",
     "categorical_colors",
     "fit_style",
     "frames_bounds",
+    "sequential_colors",
+    "shows_scalar_bar",
 ]
 
 #: Columns coloured with a categorical palette unless told otherwise.
@@ -139,9 +142,17 @@ def frames_bounds(frames: Sequence[Frame], radius_column: str = "radius", defaul
 
 
 def camera_for_bounds(
-    bounds: np.ndarray, view: str = "front", window_size: tuple[int, int] = (800, 1000), margin: float = 1.06
+    bounds: np.ndarray,
+    view: str = "front",
+    window_size: tuple[int, int] = (800, 1000),
+    margin: float = 1.06,
+    left_fraction: float = 1.0,
 ) -> Camera:
-    """A camera looking at the centre of ``bounds`` from ``view`` that fits the box in the picture."""
+    """A camera looking at the centre of ``bounds`` from ``view`` that fits the box in the picture.
+
+    With ``left_fraction < 1`` the box is fitted into that left part of the picture (room
+    for a colour bar on the right).
+    """
     if view not in _VIEWS:
         raise ValueError(f"unknown view {view!r}; choose from {', '.join(_VIEWS)}")
     b = np.asarray(bounds, dtype=np.float64).reshape(3, 2)
@@ -156,10 +167,36 @@ def camera_for_bounds(
     half_h = np.abs(corners @ true_up).max()
     front = (corners @ direction).max()
     aspect = window_size[0] / window_size[1]
-    half = max(half_h, half_w / aspect, 1e-12) * margin
-    dist = front + half / math.tan(math.radians(VIEW_ANGLE_DEG / 2))
-    pos = centre + direction * dist
-    return (tuple(pos.tolist()), tuple(centre.tolist()), tuple(true_up.tolist()))  # type: ignore[return-value]
+    tan_half = math.tan(math.radians(VIEW_ANGLE_DEG / 2))
+    half = max(half_h, half_w / (aspect * left_fraction), 1e-12) * margin
+    dist = front + half / tan_half
+    focal = centre + right * (1.0 - left_fraction) * dist * tan_half * aspect
+    pos = focal + direction * dist
+    return (tuple(pos.tolist()), tuple(focal.tolist()), tuple(true_up.tolist()))  # type: ignore[return-value]
+
+
+#: Part of the picture width left to the particles when a colour bar is drawn.
+BAR_LEFT_FRACTION = 0.8
+
+
+def shows_scalar_bar(style: RenderStyle) -> bool:
+    """True if pictures in ``style`` carry a colour bar (sequential colouring with ``scalar_bar``)."""
+    return style.scalar_bar and style.color_by is not None and not style.is_categorical()
+
+
+def camera_for_style(bounds: np.ndarray, style: RenderStyle) -> Camera:
+    """:func:`camera_for_bounds` with the view and size of ``style``, leaving room for its colour bar."""
+    left = BAR_LEFT_FRACTION if shows_scalar_bar(style) else 1.0
+    return camera_for_bounds(bounds, style.view, style.window_size, left_fraction=left)
+
+
+def sequential_colors(values: np.ndarray, cmap: str, clim: tuple[float, float] | None) -> np.ndarray:
+    """(N, 3) uint8 RGB of ``values`` through colour map ``cmap`` over ``clim`` (default min..max)."""
+    v = np.asarray(values, dtype=np.float64)
+    lo, hi = clim if clim is not None else (float(np.nanmin(v)), float(np.nanmax(v)))
+    t = np.clip((v - lo) / (hi - lo), 0.0, 1.0) if hi > lo else np.zeros_like(v)
+    rgba = matplotlib.colormaps[cmap](t)
+    return np.rint(rgba[:, :3] * 255).astype(np.uint8)
 
 
 def fit_style(frames: Sequence[Frame], style: RenderStyle = RenderStyle()) -> RenderStyle:
@@ -169,9 +206,7 @@ def fit_style(frames: Sequence[Frame], style: RenderStyle = RenderStyle()) -> Re
     """
     camera = style.camera
     if camera is None:
-        camera = camera_for_bounds(
-            frames_bounds(frames, style.radius_column, style.default_radius), style.view, style.window_size
-        )
+        camera = camera_for_style(frames_bounds(frames, style.radius_column, style.default_radius), style)
     clim = style.clim
     if clim is None and style.color_by is not None and not style.is_categorical():
         values = [f.column(style.color_by) for f in frames if f.natoms]

@@ -1,0 +1,143 @@
+"""Matplotlib (Agg backend) plots of the paper's curves, with its numbers as reference marks.
+
+* :func:`plot_stress_strain`: Figure 3a (tension) / 5a (compression); paper marks: tensile
+  yield line (1.4e5 Pa), maximum (4.9e5 Pa at 3.0 %), elongation (about 6 %); compression
+  plateau (5.5e5 Pa);
+* :func:`plot_broken_bonds`: Figures 3b / 5b, broken bonds against strain;
+* :func:`plot_porosity_vs_time`: Figure 8, porosity against time for several loads, with
+  the initial porosity 0.41 as a reference line;
+* :func:`plot_final_porosity_vs_load`: Figure 11, final porosity against load, one line
+  per temperature (the paper gives no numbers for it, so no reference marks).
+
+Strain is drawn in percent, stress in kPa. Each function writes a PNG and returns its path.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from os import PathLike
+from pathlib import Path
+from typing import Literal
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from numpy.typing import ArrayLike  # noqa: E402
+
+from .porosity import PorosityRow  # noqa: E402
+from .stress_strain import YieldPoint  # noqa: E402
+from .targets import PAPER, PaperTargets  # noqa: E402
+
+__all__ = [
+    "plot_broken_bonds",
+    "plot_final_porosity_vs_load",
+    "plot_porosity_vs_time",
+    "plot_stress_strain",
+]
+
+StrPath = str | PathLike[str]
+_REF = {"color": "0.35", "linestyle": "--", "linewidth": 1.0}
+
+
+def _save(fig: plt.Figure, out: StrPath) -> Path:
+    path = Path(out)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+def plot_stress_strain(
+    strain: ArrayLike,
+    stress: ArrayLike,
+    out: StrPath,
+    mode: Literal["tensile", "compression"] = "tensile",
+    yield_point: YieldPoint | None = None,
+    reference: PaperTargets | None = PAPER,
+    label: str = "simulation",
+) -> Path:
+    """Stress (kPa) against strain (%), with the simulated yield point and the paper's marks."""
+    e = np.asarray(strain, dtype=np.float64) * 100
+    s = np.asarray(stress, dtype=np.float64) / 1e3
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    ax.plot(e, s, color="tab:blue", lw=1.5, label=label)
+    if yield_point is not None:
+        ax.plot(yield_point.strain * 100, yield_point.stress / 1e3, "o", color="tab:blue", mfc="white",
+                label=f"yield {yield_point.stress / 1e3:.0f} kPa")
+    if reference is not None and mode == "tensile":
+        ax.axhline(reference.tensile_yield_stress / 1e3, **_REF, label="paper: yield 140 kPa")
+        ax.plot(reference.tensile_strain_at_max * 100, reference.tensile_max_stress / 1e3, "*", ms=12,
+                color="tab:red", label="paper: max 490 kPa at 3.0 %")
+        ax.axvline(reference.tensile_elongation * 100, color="tab:red", ls=":", lw=1.0,
+                   label="paper: elongation about 6 %")
+    elif reference is not None:
+        ax.axhline(reference.compression_plateau_stress / 1e3, **_REF, label="paper: plateau 550 kPa")
+    ax.set_xlabel("strain (%)")
+    ax.set_ylabel(f"{'tensile' if mode == 'tensile' else 'compressive'} engineering stress (kPa)")
+    ax.set_title("Tensile test" if mode == "tensile" else "Uniaxial compression")
+    ax.set_xlim(left=0)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return _save(fig, out)
+
+
+def plot_broken_bonds(strain: ArrayLike, broken: ArrayLike, out: StrPath, title: str = "Broken bonds") -> Path:
+    """Total number of broken bonds against strain (%)."""
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    ax.plot(np.asarray(strain, dtype=np.float64) * 100, np.asarray(broken, dtype=np.float64), "o-", ms=3)
+    ax.set_xlabel("strain (%)")
+    ax.set_ylabel("broken bonds")
+    ax.set_title(title)
+    ax.set_xlim(left=0)
+    ax.set_ylim(bottom=0)
+    ax.grid(alpha=0.3)
+    return _save(fig, out)
+
+
+def plot_porosity_vs_time(
+    series: Mapping[str, tuple[ArrayLike, ArrayLike]],
+    out: StrPath,
+    reference: PaperTargets | None = PAPER,
+    title: str = "Bed porosity",
+) -> Path:
+    """Porosity against time (s), one line per label (e.g. ``"0.5 kPa"``)."""
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    for label, (t, eps) in series.items():
+        ax.plot(np.asarray(t, dtype=np.float64), np.asarray(eps, dtype=np.float64), lw=1.5, label=label)
+    if reference is not None:
+        ax.axhline(reference.bed_initial_porosity, **_REF, label="paper: initial 0.41")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("porosity")
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return _save(fig, out)
+
+
+def plot_final_porosity_vs_load(
+    table: Mapping[float, Sequence[PorosityRow]],
+    out: StrPath,
+    reference: PaperTargets | None = PAPER,
+    title: str = "Final porosity against load",
+) -> Path:
+    """Final porosity against load (kPa), one line per temperature; open marks: not steady."""
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    for temp, rows in table.items():
+        loads = np.array([r.load for r in rows])
+        final = np.array([r.final for r in rows])
+        steady = np.array([r.steady for r in rows], dtype=bool)
+        (line,) = ax.plot(loads, final, "-", lw=1.5, label=f"{temp:g} C")
+        ax.plot(loads[steady], final[steady], "o", color=line.get_color())
+        ax.plot(loads[~steady], final[~steady], "o", color=line.get_color(), mfc="white")
+    if reference is not None:
+        ax.axhline(reference.bed_initial_porosity, **_REF, label="paper: initial 0.41")
+    ax.set_xlabel("load (kPa)")
+    ax.set_ylabel("final porosity")
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return _save(fig, out)
