@@ -28,6 +28,7 @@ from dataclasses import replace  # noqa: E402
 from functools import lru_cache  # noqa: E402
 from os import PathLike  # noqa: E402
 from pathlib import Path  # noqa: E402
+from typing import Literal  # noqa: E402
 
 import numpy as np  # noqa: E402
 import pyvista as pv  # noqa: E402
@@ -169,8 +170,9 @@ def render_panels(
     labels: Sequence[str] | None = None,
     style: RenderStyle = RenderStyle(),
     centre_each: bool = False,
+    layout: Literal["row", "column"] = "row",
 ) -> Path:
-    """Frames side by side in one PNG, one scale for all.
+    """Frames side by side (``layout="row"``) or stacked (``"column"``) in one PNG, one scale for all.
 
     The picture is ``len(frames)`` panels of ``style.window_size`` each. With
     ``centre_each`` each panel's camera is moved onto its own frame's centre (same
@@ -189,9 +191,11 @@ def render_panels(
     if centre_each:
         shared = replace(shared, camera=None)
     w, h = style.window_size
-    plotter = pv.Plotter(off_screen=True, shape=(1, len(frames)), window_size=[w * len(frames), h], border=False)
+    n = len(frames)
+    shape, size = ((1, n), [w * n, h]) if layout == "row" else ((n, 1), [w, h * n])
+    plotter = pv.Plotter(off_screen=True, shape=shape, window_size=size, border=False)
     for k, frame in enumerate(frames):
-        plotter.subplot(0, k)
+        plotter.subplot(*((0, k) if layout == "row" else (k, 0)))
         plotter.set_background(style.background)
         panel_style = replace(shared, scalar_bar=shared.scalar_bar and k == len(frames) - 1)
         _add_particles(plotter, frame, panel_style)
