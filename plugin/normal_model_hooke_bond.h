@@ -66,7 +66,7 @@ namespace ContactModels
       factor_setting(1.0), bond_form_until_setting(0.0), bond_gap_setting(0.0),
       roll_factor_setting(0.25), twist_factor_setting(0.5), max_overlap_setting(0.5),
       factor(1.0), factor_var(-1), bond_form_until(0), bond_gap(0.0),
-      roll_factor(0.25), twist_factor(0.5), max_overlap(0.5), forming(false),
+      roll_factor(0.25), twist_factor(0.5), max_overlap(0.5), forming(false), damping_scale(1.0),
       fix_agglomerate(NULL), fix_broken(NULL), fix_intact(NULL),
       fix_broken_tension(NULL), fix_broken_shear(NULL),
       m_min(0.0), kn_max(0.0), kt_max(0.0), dt_crit_base(0.0)
@@ -187,8 +187,9 @@ namespace ContactModels
 
       // A bonded pair must get a callback until it breaks: beyond cdf*radsum the pair
       // is not visited and its history is dropped. Breaking happens at most at a
-      // separation (1 + bondGap + stretch) * radsum; ask for 10 % more.
-      neighbor->register_contact_dist_factor(1.1 * (1.0 + bond_gap + stretch_max));
+      // separation (1 + bondGap + stretch) * radsum; add 2 % of radsum, far more than
+      // a pair moves in one step.
+      neighbor->register_contact_dist_factor(1.0 + bond_gap + stretch_max + 0.02);
 
       if (factor_var >= 0) {
         factor_var = input->variable->find(factor_name);
@@ -225,6 +226,7 @@ namespace ContactModels
           error->all(FLERR, buf);
         }
       }
+      damping_scale = damping_follows_factor ? sqrt(factor) : 1.0;
       if (!sidata.computeflag) return;
       forming = bond_form_until >= update->ntimestep;
       if (forming && neighbor->ago == 0 && fix_agglomerate) fix_agglomerate->do_forward_comm();
@@ -236,9 +238,17 @@ namespace ContactModels
     }
     void endPass(SurfacesIntersectData&, ForceData&, ForceData&) {}
 
+    // Touching pair: LIGGGHTS' pair loop and surface model have computed the
+    // geometry and relative velocities already; use them.
     inline void surfacesIntersect(SurfacesIntersectData & sidata, ForceData & i_forces, ForceData & j_forces)
     {
-      pair_force(sidata, true, i_forces, j_forces);
+      Geometry g;
+      g.r = sidata.r; g.rinv = sidata.rinv;
+      g.en[0] = sidata.en[0]; g.en[1] = sidata.en[1]; g.en[2] = sidata.en[2];
+      g.meff = sidata.meff; g.vn = sidata.vn; g.deltan = sidata.deltan;
+      g.cri = sidata.cri; g.crj = sidata.crj;
+      g.vt[0] = sidata.vtr1; g.vt[1] = sidata.vtr2; g.vt[2] = sidata.vtr3;
+      pair_force(sidata, g, true, i_forces, j_forces);
     }
 
     inline void surfacesClose(SurfacesCloseData & scdata, ForceData & i_forces, ForceData & j_forces)
@@ -246,7 +256,9 @@ namespace ContactModels
       if (!scdata.contact_history) return;
       const int state = static_cast<int>(scdata.contact_history[h_state]);
       if (state == BONDED || (forming && state == UNBONDED)) {
-        pair_force(scdata, false, i_forces, j_forces);
+        Geometry g;
+        separated_geometry(scdata, g);
+        pair_force(scdata, g, false, i_forces, j_forces);
       } else if (state == UNBONDED || healing) {
         // an unbonded pair apart: no force, forget it
         if (scdata.contact_flags) *scdata.contact_flags &= ~CONTACT_NORMAL_MODEL;
@@ -324,21 +336,50 @@ namespace ContactModels
       error->one(FLERR, buf);
     }
 
+    struct Geometry {
+      double r, rinv, en[3], meff, vn, deltan, cri, crj, vt[3];
+    };
+
+    // Geometry of a separated pair (surfacesClose): the geometric fields of the data
+    // structure belong to another pair there, so recompute from positions, velocities.
+    inline void separated_geometry(const SurfacesCloseData & d, Geometry & g) const
+    {
+      if (!(d.rsq < 1.0e300)) const_cast<NormalModel*>(this)->blow_up(d, "squared distance", d.rsq);
+      const int i = d.i, j = d.j;
+      g.r = sqrt(d.rsq);
+      g.rinv = 1.0 / g.r;
+      g.en[0] = d.delta[0] * g.rinv; g.en[1] = d.delta[1] * g.rinv; g.en[2] = d.delta[2] * g.rinv;
+      const double mi = atom->rmass ? atom->rmass[i] : atom->mass[d.itype];
+      const double mj = atom->rmass ? atom->rmass[j] : atom->mass[d.jtype];
+      g.meff = mi * mj / (mi + mj);
+      const double *vi = d.v_i, *vj = d.v_j, *wi = atom->omega[i], *wj = atom->omega[j];
+      const double vr0 = vi[0] - vj[0], vr1 = vi[1] - vj[1], vr2 = vi[2] - vj[2];
+      g.vn = vr0 * g.en[0] + vr1 * g.en[1] + vr2 * g.en[2];
+      g.deltan = d.radsum - g.r;
+      g.cri = d.radi - 0.5 * g.deltan;
+      g.crj = d.radj - 0.5 * g.deltan;
+      const double wr0 = (g.cri * wi[0] + g.crj * wj[0]) * g.rinv;
+      const double wr1 = (g.cri * wi[1] + g.crj * wj[1]) * g.rinv;
+      const double wr2 = (g.cri * wi[2] + g.crj * wj[2]) * g.rinv;
+      const double *dx = d.delta;
+      // same expression as LIGGGHTS' default surface model uses for touching pairs
+      g.vt[0] = vr0 - g.vn * g.en[0] - (dx[2] * wr1 - dx[1] * wr2);
+      g.vt[1] = vr1 - g.vn * g.en[1] - (dx[0] * wr2 - dx[2] * wr0);
+      g.vt[2] = vr2 - g.vn * g.en[2] - (dx[1] * wr0 - dx[0] * wr1);
+    }
+
     // The pair law, for touching (surfacesIntersect) and separated (surfacesClose)
-    // pairs alike. Geometry is recomputed from positions: in surfacesClose the
-    // geometric fields of the data structure belong to another pair.
-    void pair_force(SurfacesCloseData & d, const bool touching, ForceData & fi, ForceData & fj)
+    // pairs alike.
+    void pair_force(SurfacesCloseData & d, const Geometry & g, const bool touching, ForceData & fi, ForceData & fj)
     {
       double * const hist = d.contact_history;
       const int i = d.i, j = d.j, itype = d.itype, jtype = d.jtype;
       const bool update_state = d.computeflag;
       const bool update_springs = d.computeflag && d.shearupdate;
-      if (!(d.rsq < 1.0e300)) blow_up(d, "squared distance", d.rsq);
 
       int state = static_cast<int>(hist[h_state]);
-      const double r = sqrt(d.rsq);
-      const double rinv = 1.0 / r;
-      const double en0 = d.delta[0] * rinv, en1 = d.delta[1] * rinv, en2 = d.delta[2] * rinv;
+      const double r = g.r;
+      const double en0 = g.en[0], en1 = g.en[1], en2 = g.en[2];
       const double radsum = d.radsum;
 
       // bond formation (only while formation is on, never for a broken pair)
@@ -358,35 +399,19 @@ namespace ContactModels
       if (d.contact_flags) *d.contact_flags |= CONTACT_NORMAL_MODEL;
       d.has_force_update = true;
 
-      // masses, coefficients (scaled by the temperature factor)
-      double **omega = atom->omega;
-      const double mi = atom->rmass ? atom->rmass[i] : atom->mass[itype];
-      const double mj = atom->rmass ? atom->rmass[j] : atom->mass[jtype];
-      const double meff = mi * mj / (mi + mj);
+      // coefficients, scaled by the temperature factor (damping by sqrt(factor))
       const double F = factor;
       const double kn = F * k_n[itype][jtype];
       const double kt = F * k_t[itype][jtype];
       const double mu = F * coeff_frict[itype][jtype];
-      const double gscale = damping_follows_factor ? sqrt(F) : 1.0;
-      const double gamman = gscale * (absolute_damping ? gamma_n[itype][jtype] : meff * gamma_n[itype][jtype]);
-      const double gammat = tangential_damping ? gscale * (absolute_damping ? gamma_t[itype][jtype] : meff * gamma_t[itype][jtype]) : 0.0;
+      const double gamman = damping_scale * (absolute_damping ? gamma_n[itype][jtype] : g.meff * gamma_n[itype][jtype]);
+      const double gammat = tangential_damping ? damping_scale * (absolute_damping ? gamma_t[itype][jtype] : g.meff * gamma_t[itype][jtype]) : 0.0;
+      const double vn = g.vn, deltan = g.deltan, cri = g.cri, crj = g.crj;
+      const double vt0 = g.vt[0], vt1 = g.vt[1], vt2 = g.vt[2];
+      const double rmin = d.radi < d.radj ? d.radi : d.radj;
 
-      // relative velocity at the contact point
-      const double *vi = d.v_i, *vj = d.v_j, *wi = omega[i], *wj = omega[j];
-      const double vr0 = vi[0] - vj[0], vr1 = vi[1] - vj[1], vr2 = vi[2] - vj[2];
-      const double vn = vr0 * en0 + vr1 * en1 + vr2 * en2;
-      const double deltan = radsum - r;                 // overlap (< 0: apart)
-      const double cri = d.radi - 0.5 * deltan, crj = d.radj - 0.5 * deltan;
-      const double wr0 = (cri * wi[0] + crj * wj[0]) * rinv;
-      const double wr1 = (cri * wi[1] + crj * wj[1]) * rinv;
-      const double wr2 = (cri * wi[2] + crj * wj[2]) * rinv;
-      const double *dx = d.delta;
-      const double vt0 = vr0 - vn * en0 - (dx[2] * wr1 - dx[1] * wr2);
-      const double vt1 = vr1 - vn * en1 - (dx[0] * wr2 - dx[2] * wr0);
-      const double vt2 = vr2 - vn * en2 - (dx[1] * wr0 - dx[0] * wr1);
-
-      if (touching && deltan > max_overlap * fmin(d.radi, d.radj))
-        blow_up(d, "overlap/min radius", deltan / fmin(d.radi, d.radj));
+      if (touching && deltan > max_overlap * rmin)
+        blow_up(d, "overlap/min radius", deltan / rmin);
 
       // tangential spring: increment, then keep it in the tangent plane
       double * const shear = &hist[h_shear];
@@ -421,7 +446,7 @@ namespace ContactModels
           Fn = Fn_el - gamman * vn;
           Ft0 -= gammat * vt0; Ft1 -= gammat * vt1; Ft2 -= gammat * vt2;
           if (update_state) count(fix_intact, i, j);
-          bond_moments(hist, en0, en1, en2, wi, wj, kn, kt, gamman, gammat, fmin(d.radi, d.radj), update_springs, fi, fj);
+          bond_moments(hist, en0, en1, en2, atom->omega[i], atom->omega[j], kn, kt, gamman, gammat, rmin, update_springs, fi, fj);
         }
       }
       if (state != BONDED) {
@@ -492,6 +517,7 @@ namespace ContactModels
     bigint bond_form_until;
     double bond_gap, roll_factor, twist_factor, max_overlap;
     bool forming;
+    double damping_scale;   // sqrt(factor) with dampingFollowsTemperature, else 1
     // history offsets
     int h_state, h_shear, h_roll, h_twist, h_length;
     // per-atom properties

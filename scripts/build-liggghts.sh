@@ -123,6 +123,8 @@ if ! (cd "$tree/src" && make -j"$jobs" subparticle OPTFLAGS="${OPTFLAGS:--O2 -fu
 fi
 say "compiled in $(( $(date +%s) - start )) s"
 mkdir -p "$here/build/bin"
-cp "$tree/src/lmp_subparticle" "$here/build/bin/liggghts"
+# copy then rename: a running liggghts keeps its old file ("text file busy" otherwise)
+cp "$tree/src/lmp_subparticle" "$here/build/bin/liggghts.new"
+mv -f "$here/build/bin/liggghts.new" "$here/build/bin/liggghts"
 echo "$tree" > "$here/build/liggghts-tree"
 say "installed $here/build/bin/liggghts"

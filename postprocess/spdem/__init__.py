@@ -1,1 +1,105 @@
-"""spdem."""
+"""spdem: post-processing of LIGGGHTS sub-particle (bonded agglomerate) DEM runs.
+
+Readers: :func:`read_dump`, :func:`iter_dump`, :func:`read_dumps` (text dumps) and
+:func:`read_thermo`, :func:`concat_runs` (log thermo tables). Quantities of the paper
+(:mod:`spdem.quantities`): :func:`bed_porosity`, :func:`steady_state`,
+:func:`engineering_stress_strain`, :func:`compression_stress_strain`,
+:func:`yield_stress`, :func:`max_stress`, :func:`elongation_at_failure`,
+:func:`plateau_stress`, :func:`mean_coordination`, :func:`total_bonds`,
+:func:`porosity_vs_load`. Output: :func:`write_vtu_series`, :func:`write_pvd`
+(ParaView), :func:`render_frame`, :func:`render_agglomerate_series` (pyvista, loaded on
+first use), plots in :mod:`spdem.plots`, and :func:`build_report`.
+"""
+
+from __future__ import annotations
+
+from importlib import import_module
+from typing import Any
+
+from .dump import Frame, iter_dump, read_dump, read_dumps
+from .dump_writer import write_dump
+from .errors import SpdemInputError
+from .quantities import (
+    PorosityCase,
+    PorosityRow,
+    SteadyState,
+    YieldPoint,
+    bed_height_for_porosity,
+    bed_porosity,
+    broken_bonds_vs_strain,
+    compression_stress_strain,
+    elongation_at_failure,
+    engineering_stress_strain,
+    max_stress,
+    mean_coordination,
+    plateau_stress,
+    porosity_vs_load,
+    steady_state,
+    total_bonds,
+    yield_stress,
+)
+from .render_style import RenderStyle, fit_style
+from .targets import PAPER, PaperTargets
+from .thermo import ThermoRun, concat_runs, read_thermo
+
+__version__ = "0.1.0"
+
+# Heavy modules (pyvista, matplotlib, meshio) load on first use of these names.
+_LAZY: dict[str, str] = {
+    "render_frame": "render",
+    "render_series": "render",
+    "render_panels": "render",
+    "render_agglomerate_series": "render",
+    "pick_central_agglomerate": "render",
+    "offscreen_available": "render",
+    "write_vtu": "vtu",
+    "write_vtu_series": "vtu",
+    "write_pvd": "vtu",
+    "read_pvd": "vtu",
+    "frame_to_mesh": "vtu",
+    "build_report": "report",
+    "report_from_folder": "results_folder",
+    "analyse_tensile": "results",
+    "analyse_compression": "results",
+}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        return getattr(import_module(f".{_LAZY[name]}", __name__), name)
+    raise AttributeError(f"module 'spdem' has no attribute {name!r}")
+
+
+__all__ = [
+    "PAPER",
+    "Frame",
+    "PaperTargets",
+    "PorosityCase",
+    "PorosityRow",
+    "RenderStyle",
+    "SpdemInputError",
+    "SteadyState",
+    "ThermoRun",
+    "YieldPoint",
+    "bed_height_for_porosity",
+    "bed_porosity",
+    "broken_bonds_vs_strain",
+    "compression_stress_strain",
+    "concat_runs",
+    "elongation_at_failure",
+    "engineering_stress_strain",
+    "fit_style",
+    "iter_dump",
+    "max_stress",
+    "mean_coordination",
+    "plateau_stress",
+    "porosity_vs_load",
+    "read_dump",
+    "read_dumps",
+    "read_thermo",
+    "steady_state",
+    "total_bonds",
+    "write_dump",
+    "yield_stress",
+    *_LAZY,
+]

@@ -113,9 +113,11 @@ def _add_scalar_bar(plotter: pv.Plotter, title: str, cmap: str, clim: tuple[floa
     mapper = pv.DataSetMapper(pv.PolyData())
     mapper.lookup_table = pv.LookupTable(cmap=cmap, scalar_range=(lo, hi))
     mapper.scalar_range = (lo, hi)
+    width = int(plotter.window_size[0] / plotter.shape[1])
+    font = max(7, min(14, width // (len(title) + 12)))
     plotter.add_scalar_bar(
         title=title, mapper=mapper, color="black", vertical=True, fmt="%.3g", n_labels=5,
-        position_x=0.84, position_y=0.2, width=0.07, height=0.6, title_font_size=14, label_font_size=12,
+        position_x=0.83, position_y=0.2, width=0.07, height=0.6, title_font_size=font, label_font_size=font,
     )
 
 

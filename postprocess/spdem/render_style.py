@@ -24,7 +24,6 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
-import matplotlib
 import numpy as np
 
 from .dump import Frame
@@ -118,6 +117,8 @@ class RenderStyle:
 
 def categorical_colors(values: np.ndarray, cmap: str = "tab20") -> np.ndarray:
     """(N, 3) uint8 RGB: integer ``values`` modulo the palette size, one palette colour each."""
+    import matplotlib
+
     palette = matplotlib.colormaps[cmap]
     n = int(getattr(palette, "N", 256))
     colors = np.asarray(palette(np.arange(n)))[:, :3]
@@ -195,6 +196,8 @@ def sequential_colors(values: np.ndarray, cmap: str, clim: tuple[float, float] |
     v = np.asarray(values, dtype=np.float64)
     lo, hi = clim if clim is not None else (float(np.nanmin(v)), float(np.nanmax(v)))
     t = np.clip((v - lo) / (hi - lo), 0.0, 1.0) if hi > lo else np.zeros_like(v)
+    import matplotlib
+
     rgba = matplotlib.colormaps[cmap](t)
     return np.rint(rgba[:, :3] * 255).astype(np.uint8)
 

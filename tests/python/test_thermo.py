@@ -1,0 +1,82 @@
+"""Tests of spdem.thermo: several runs, changing columns, skipped lines, errors, joining."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from spdem import SpdemInputError, concat_runs, read_thermo
+from textdata import LOG_TWO_RUNS
+
+
+def test_two_runs_with_different_columns_and_warning_lines(two_run_log: Path) -> None:
+    runs = read_thermo(two_run_log)
+    assert len(runs) == 2
+    first, second = runs
+    assert list(first) == ["Step", "Atoms", "KinEng", "v_force", "v_length"]
+    assert list(second) == ["Step", "Atoms", "v_force", "v_length", "v_extra"]
+    np.testing.assert_array_equal(first["Step"], [0, 100, 200, 300])  # WARNING and INFO skipped
+    np.testing.assert_allclose(first["v_force"], [0, 0.5, 1.1, 1.4])
+    np.testing.assert_array_equal(second["v_extra"], [7, 8, 9])
+    assert np.isnan(second["v_force"][2])
+    assert first.source == str(two_run_log) and first.line == 5
+
+
+def test_concat_on_common_columns_drops_repeated_step(two_run_log: Path) -> None:
+    joined = concat_runs(read_thermo(two_run_log))
+    assert list(joined) == ["Step", "Atoms", "v_force", "v_length"]
+    np.testing.assert_array_equal(joined["Step"], [0, 100, 200, 300, 400, 500])
+    kept = concat_runs(read_thermo(two_run_log), ["Step", "v_length"], drop_repeated_steps=False)
+    np.testing.assert_array_equal(kept["Step"], [0, 100, 200, 300, 300, 400, 500])
+
+
+def test_concat_keeps_rows_after_reset_timestep(tmp_path: Path) -> None:
+    log = tmp_path / "log.reset"
+    log.write_text("Step v_a\n0 1\n10 2\nLoop time of 1\nStep v_a\n0 3\n10 4\nLoop time of 1\n")
+    np.testing.assert_array_equal(concat_runs(read_thermo(log))["v_a"], [1, 2, 3, 4])
+
+
+def test_concat_missing_column_names_file_and_column(two_run_log: Path) -> None:
+    with pytest.raises(SpdemInputError) as info:
+        concat_runs(read_thermo(two_run_log), ["Step", "KinEng"])
+    text = str(info.value)
+    assert str(two_run_log) in text and "'KinEng'" in text and "line 16" in text
+    assert info.value.column == "KinEng"
+
+
+@pytest.mark.parametrize("content, expected", [
+    (None, "file not found"),
+    ("", "file is empty"),
+    ("LIGGGHTS (Version 3.8.0)\nunits si\nLoop time of 1\n", "no thermo table"),
+])
+def test_bad_logs_name_the_file(tmp_path: Path, content: str | None, expected: str) -> None:
+    log = tmp_path / "log.bad"
+    if content is not None:
+        log.write_text(content)
+    with pytest.raises(SpdemInputError, match=expected) as info:
+        read_thermo(log)
+    assert str(log) in str(info.value)
+
+
+def test_cut_last_line_warns_and_is_left_out(tmp_path: Path) -> None:
+    log = tmp_path / "log.cut"
+    log.write_text("Step v_a v_b\n0 1 2\n10 3 4\n20 5")
+    with pytest.warns(UserWarning, match=r"log.cut: line 4 has 2 values"):
+        (run,) = read_thermo(log)
+    np.testing.assert_array_equal(run["Step"], [0, 10])
+
+
+def test_table_without_loop_line_at_end_of_file(tmp_path: Path) -> None:
+    log = tmp_path / "log.running"
+    log.write_text(LOG_TWO_RUNS.split("Loop time of 1.0")[0])
+    runs = read_thermo(log)
+    assert runs[1].nrows == 3
+
+
+def test_header_only_table_is_empty(tmp_path: Path) -> None:
+    log = tmp_path / "log.empty_table"
+    log.write_text("Step v_a\nERROR: Lost atoms\n")
+    (run,) = read_thermo(log)
+    assert run.nrows == 0 and run["v_a"].shape == (0,)
