@@ -81,3 +81,14 @@ def test_restart_continues_the_same_run(liggghts: Path, serial: tuple, tmp_path:
     counts_1, pos_1 = serial
     assert counts_r == counts_1 == final_counts(first)
     assert np.abs(positions(tmp_path)[:, 1:4] - pos_1[:, 1:4]).max() < 1e-9
+
+
+@pytest.mark.mpi
+def test_bonds_survive_atoms_changing_rank(liggghts: Path, tmp_path: Path) -> None:
+    write_atoms(tmp_path)
+    out = run_deck("cluster_drift.in", tmp_path, nprocs=2)
+    broken, intact, _, _ = final_counts(out)
+    assert (broken, intact) == (0, BONDS)
+    x = positions(tmp_path)[:, 1]
+    crossed = (x > 0.009) & (x - 0.006 < 0.009)     # moved 6 mm, over the boundary at 9 mm
+    assert crossed.sum() >= 80

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import datetime as _dt
 import os
+import re
 from collections.abc import Sequence
 from importlib import metadata
 from os import PathLike
@@ -153,5 +154,5 @@ def build_report(
         sources=[str(s) for s in sources],
     )
     report = out / "report.md"
-    report.write_text(text)
+    report.write_text(re.sub(r"\n{3,}", "\n\n", text))
     return report

@@ -48,6 +48,7 @@ class TensileResult:
     elongation: float | None
     coordination: float | None = None
     broken_bonds: tuple[np.ndarray, np.ndarray] | None = None
+    linear_limit: YieldPoint | None = None
 
 
 @dataclass(frozen=True)
@@ -70,21 +71,23 @@ def analyse_tensile(
     coordination: float | None = None,
     broken_bonds: tuple[np.ndarray, np.ndarray] | None = None,
     failure_fraction: float = 0.1,
-    yield_method: str = "offset",
+    linear_deviation: float = 0.05,
 ) -> TensileResult:
-    """Yield (0.2 % offset by default), maximum and elongation at failure of a tensile curve."""
+    """Yield (0.2 % offset), end of linearity (``linear_deviation`` below the initial line),
+    maximum and elongation at failure of a tensile curve."""
     e = np.asarray(strain, dtype=np.float64)
     s = np.asarray(stress, dtype=np.float64)
     smax, emax = max_stress(e, s)
     return TensileResult(
         strain=e,
         stress=s,
-        yield_point=yield_stress(e, s, method=yield_method),  # type: ignore[arg-type]
+        yield_point=yield_stress(e, s, method="offset"),
         max_stress=smax,
         strain_at_max=emax,
         elongation=elongation_at_failure(e, s, failure_fraction),
         coordination=coordination,
         broken_bonds=broken_bonds,
+        linear_limit=yield_stress(e, s, method="deviation", deviation=linear_deviation),
     )
 
 
@@ -144,6 +147,9 @@ def comparison_rows(
         rows += [
             ComparisonRow("tensile", "yield stress (0.2 % offset)", "Pa", None if y is None else y.stress,
                           paper.tensile_yield_stress, "" if y is not None else "curve never crosses the offset line"),
+            ComparisonRow("tensile", "end of linearity (5 % below the initial line)", "Pa",
+                          None if tensile.linear_limit is None else tensile.linear_limit.stress,
+                          paper.tensile_yield_stress, "the paper: yield where the short linear part ends"),
             ComparisonRow("tensile", "maximum stress", "Pa", tensile.max_stress, paper.tensile_max_stress),
             ComparisonRow("tensile", "strain at maximum", "%", tensile.strain_at_max * 100,
                           paper.tensile_strain_at_max * 100),

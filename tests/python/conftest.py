@@ -29,8 +29,10 @@ def two_run_log(tmp_path: Path) -> Path:
 @pytest.fixture(scope="session")
 def offscreen() -> None:
     """Skip the test, with the reason, if pyvista cannot make an offscreen picture here."""
-    from spdem.render import offscreen_available
-
+    try:
+        from spdem.render import offscreen_available
+    except Exception as exc:  # pyvista/VTK cannot even load (e.g. no libEGL)
+        pytest.skip(f"pyvista cannot be imported for offscreen rendering: {exc}")
     ok, reason = offscreen_available()
     if not ok:
         pytest.skip(reason)

@@ -60,6 +60,7 @@ def test_report_puts_numbers_beside_the_paper(tmp_path: Path) -> None:
     text = report.read_text()
     assert "| tensile | maximum stress | 4.90e+05 Pa | 4.90e+05 Pa | 1.00 |" in text
     assert "| tensile | yield stress (0.2 % offset) | 1.96e+05 Pa | 1.40e+05 Pa | 1.40 |" in text
+    assert "end of linearity (5 % below the initial line) | 1.48e+05 Pa | 1.40e+05 Pa | 1.06 |" in text
     assert "| tensile | strain at maximum | 3.00 % | 3.00 % | 1.00 |" in text
     assert "elongation at failure (stress < 10 % of max) | 5.70 % | 6.00 % | 0.95 |" in text
     assert "plateau stress (mean, strain 20-40 %) | 5.50e+05 Pa | 5.50e+05 Pa | 1.00 |" in text
