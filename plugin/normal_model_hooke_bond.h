@@ -55,6 +55,8 @@ namespace ContactModels
   {
     // bond state kept in the contact history (slot 0)
     enum { UNBONDED = 0, BONDED = 1, BROKEN_TENSION = 2, BROKEN_SHEAR = 3 };
+    // dt_crit = dt_crit_coeff() sqrt(m_min / k_max)
+    static double dt_crit_coeff() { return 0.3; }
 
   public:
     NormalModel(LAMMPS * lmp, IContactHistorySetup * hsetup, class ContactModelBase * c) :
@@ -287,13 +289,16 @@ namespace ContactModels
       for (int i = 0; i < nlocal; i++)
         mloc = fmin(mloc, atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]]);
       MPI_Allreduce(&mloc, &m_min, 1, MPI_DOUBLE, MPI_MIN, world);
-      // stiffest mode: normal spring, or the tangential spring acting on the rotation
-      // of a sphere (lever r, I = 2/5 m r^2: stiffness 2.5 kt on the mass scale)
+      // stiffest spring: normal, or tangential acting on the rotation of a sphere
+      // (lever r, I = 2/5 m r^2: stiffness 2.5 kt on the mass scale). The factor 0.3
+      // is the measured limit of velocity Verlet in a dense bonded packing (a sphere
+      // with ~6 bonded neighbours, rolling springs and damping zeta 0.2 blows up at
+      // 0.5 sqrt(m/k) and runs at 0.36; see plugin/doc/hooke_bond.md).
       const double k = fmax(kn_max, 2.5 * kt_max);
-      dt_crit_base = (m_min < 1.0e300 && k > 0.0) ? sqrt(m_min / k) : 0.0;
+      dt_crit_base = (m_min < 1.0e300 && k > 0.0) ? dt_crit_coeff() * sqrt(m_min / k) : 0.0;
       if (comm->me == 0 && dt_crit_base > 0.0) {
         char buf[256];
-        snprintf(buf, sizeof(buf), "model hooke/bond: stability limit dt_crit = sqrt(m_min/k_max) = %g s at temperatureFactor %g; time step %g s = %.3g dt_crit\n",
+        snprintf(buf, sizeof(buf), "model hooke/bond: stability limit dt_crit = 0.3 sqrt(m_min/k_max) = %g s at temperatureFactor %g; time step %g s = %.3g dt_crit\n",
                  dt_crit_base / sqrt(factor), factor, update->dt, update->dt * sqrt(factor) / dt_crit_base);
         if (screen) fputs(buf, screen);
         if (logfile) fputs(buf, logfile);
@@ -306,9 +311,9 @@ namespace ContactModels
       const double dt_crit = dt_crit_base / sqrt(factor);
       if (update->dt > dt_crit) {
         char buf[512];
-        snprintf(buf, sizeof(buf), "model hooke/bond: time step %g s exceeds the stability limit dt_crit = sqrt(m_min/k_max) = %g s "
-                 "(m_min %g kg, k_max %g N/m incl. temperatureFactor %g) at step " BIGINT_FORMAT "; use timestep <= %g (0.1 dt_crit recommended)",
-                 update->dt, dt_crit, m_min, fmax(kn_max, 2.5 * kt_max) * factor, factor, update->ntimestep, dt_crit, 0.1 * dt_crit);
+        snprintf(buf, sizeof(buf), "model hooke/bond: time step %g s exceeds the stability limit dt_crit = 0.3 sqrt(m_min/k_max) = %g s "
+                 "(m_min %g kg, k_max %g N/m incl. temperatureFactor %g) at step " BIGINT_FORMAT "; use timestep <= %g (for accuracy about 0.3 dt_crit = %g)",
+                 update->dt, dt_crit, m_min, fmax(kn_max, 2.5 * kt_max) * factor, factor, update->ntimestep, dt_crit, 0.3 * dt_crit);
         error->all(FLERR, buf);
       }
     }

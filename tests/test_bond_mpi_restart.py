@@ -13,22 +13,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import clusters
 from lmp import run_deck
 
-SPACING, NX, NY, NZ = 1.1e-3, 10, 4, 4
+NX, NY, NZ = 10, 4, 4
 BONDS = 2 * ((NX - 1) * NY * NZ + NX * (NY - 1) * NZ + NX * NY * (NZ - 1))  # per-atom sum
 
 
-def write_atoms(workdir: Path, seed: int = 7) -> None:
-    rng = np.random.default_rng(seed)
-    lines = []
-    for i in range(NX):
-        for j in range(NY):
-            for k in range(NZ):
-                p = np.array([i, j, k]) * SPACING + rng.uniform(-2e-5, 2e-5, 3)
-                lines.append(f"create_atoms 1 single {p[0]:.9e} {p[1]:.9e} {p[2]:.9e} units box")
-    workdir.mkdir(parents=True, exist_ok=True)
-    (workdir / "atoms.in").write_text("\n".join(lines) + "\n")
+def write_atoms(workdir: Path) -> None:
+    clusters.write_atoms(workdir, clusters.lattice_block(NX, NY, NZ))
 
 
 def final_counts(out: str) -> tuple[int, ...]:

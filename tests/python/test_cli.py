@@ -9,9 +9,15 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from spdem.cli import build_parser, main
-from textdata import bed_rows, bed_table, bilinear_tensile_table, dump_frame_text, thermo_log_text, write_results_folder
+from textdata import (
+    bed_rows,
+    bed_table,
+    bilinear_tensile_table,
+    dump_frame_text,
+    thermo_log_text,
+    write_results_folder,
+)
 
 SUBCOMMANDS = ("dump-info", "to-vtu", "stress-strain", "porosity", "render", "report")
 
@@ -81,6 +87,8 @@ def test_stress_strain_tensile_csv_png(tmp_path: Path, capsys: pytest.CaptureFix
     out = capsys.readouterr().out
     assert "maximum stress: 4.9e+05 Pa at strain 0.03" in out
     assert "elongation at failure: 0.057" in out
+    assert "yield stress (0.2 % offset): 1.96e+05 Pa at strain 0.009" in out
+    assert "end of linearity (5 % below the initial line): 1.478e+05 Pa" in out
     rows = list(csv.reader(csv_out.open()))
     assert rows[0] == ["Step", "strain", "stress_Pa"] and len(rows) == 802
     assert float(rows[301][1]) == pytest.approx(0.03) and float(rows[301][2]) == pytest.approx(4.9e5)
@@ -125,7 +133,8 @@ def test_render_missing_column_before_rendering(tmp_path: Path, capsys: pytest.C
 
 def test_render_frame_out_of_range(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     path = _dump(tmp_path)
-    code = main(["render", str(path), "--color-by", "f_agglomerateID", "--frame", "7", "--out", str(tmp_path / "x.png")])
+    code = main(["render", str(path), "--color-by", "f_agglomerateID", "--frame", "7",
+                 "--out", str(tmp_path / "x.png")])
     assert code == 2 and "frame 7 out of range (3 frame(s))" in _error_line(capsys)
 
 

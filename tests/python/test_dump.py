@@ -8,7 +8,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from spdem import Frame, SpdemInputError, iter_dump, read_dump, read_dumps, write_dump
 from textdata import BED_COLS, bed_rows, dump_frame_text
 
@@ -152,7 +151,7 @@ def test_writer_round_trip_parallel_equals_serial_and_gzip(tmp_path: Path) -> No
     gz.write_bytes(gzip.compress(path.read_bytes()))
     zipped = read_dump(gz)
     lazy = list(iter_dump(path))
-    for original, *copies in zip(frames, serial, parallel, zipped, lazy):
+    for original, *copies in zip(frames, serial, parallel, zipped, lazy, strict=True):
         order = np.argsort(original["id"])
         for got in copies:
             assert got.timestep == original.timestep

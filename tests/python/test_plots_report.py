@@ -7,9 +7,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 from PIL import Image
-
 from spdem import PorosityCase
-from spdem.plots import plot_broken_bonds, plot_final_porosity_vs_load, plot_porosity_vs_time, plot_stress_strain
+from spdem.plots import (
+    plot_broken_bonds,
+    plot_final_porosity_vs_load,
+    plot_porosity_vs_time,
+    plot_stress_strain,
+)
 from spdem.porosity import porosity_vs_load
 from spdem.report import build_report, format_value
 from spdem.results import analyse_compression, analyse_tensile

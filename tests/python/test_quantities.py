@@ -6,7 +6,6 @@ import math
 
 import numpy as np
 import pytest
-
 from spdem import (
     Frame,
     PorosityCase,

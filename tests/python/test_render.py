@@ -11,7 +11,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 from PIL import Image
-
 from spdem import Frame, RenderStyle, SpdemInputError, fit_style
 from spdem.render_style import camera_for_bounds, categorical_colors
 from spdem.synthetic import bed_frame

@@ -6,9 +6,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from spdem import SpdemInputError, concat_runs, read_thermo
-from textdata import LOG_TWO_RUNS
+from textdata import LOG_TWO_RUNS, pad_thermo_lines
 
 
 def test_two_runs_with_different_columns_and_warning_lines(two_run_log: Path) -> None:
@@ -80,3 +79,28 @@ def test_header_only_table_is_empty(tmp_path: Path) -> None:
     log.write_text("Step v_a\nERROR: Lost atoms\n")
     (run,) = read_thermo(log)
     assert run.nrows == 0 and run["v_a"].shape == (0,)
+
+
+# Header and rows as LIGGGHTS 3.8 writes them for
+# "thermo_style custom step time v_force v_height c_rke": prefixes dropped, lines padded.
+REAL_LIGGGHTS_TABLE = pad_thermo_lines("""Memory usage per processor = 7.73066 Mbytes
+    Step           Time          force         height            rke
+       0              0            1.5           0.07              0
+     100          0.001            1.5          0.069              0
+     200          0.002            1.5          0.068              0
+Loop time of 9.9574e-05 on 1 procs for 200 steps with 1 atoms, finish time Mon Dec 14 04:01:08 2026
+""")
+
+
+def test_columns_found_with_or_without_liggghts_prefix(tmp_path: Path) -> None:
+    log = tmp_path / "log.liggghts"
+    log.write_text(REAL_LIGGGHTS_TABLE)
+    (run,) = read_thermo(log)
+    assert list(run) == ["Step", "Time", "force", "height", "rke"]
+    np.testing.assert_allclose(run.column("v_height"), [0.07, 0.069, 0.068])
+    np.testing.assert_allclose(run.column("c_rke"), [0, 0, 0])
+    assert run.resolve("v_force") == "force" and run.has("f_force") and not run.has("v_nosuch")
+    joined = concat_runs([run], ["Step", "v_height"])
+    assert list(joined) == ["Step", "v_height"]
+    with pytest.raises(SpdemInputError, match="no column 'v_nosuch'"):
+        run.column("v_nosuch")

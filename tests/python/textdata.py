@@ -7,6 +7,7 @@ tested against the file format itself.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from pathlib import Path
 
 import numpy as np
 
@@ -41,27 +42,35 @@ def bed_rows(n: int, seed: int = 0, shuffle: bool = True) -> np.ndarray:
     return rows
 
 
-LOG_TWO_RUNS = """LIGGGHTS (Version LIGGGHTS-PUBLIC 3.8.0, compiled 2026-12-14)
+def pad_thermo_lines(text: str) -> str:
+    """LIGGGHTS ends thermo header and row lines with a space; add it back."""
+    def pad(line: str) -> str:
+        first = line.split()[0] if line.split() else ""
+        return line + " " if first == "Step" or first.lstrip("-").isdigit() else line
+    return "\n".join(pad(line) for line in text.split("\n"))
+
+
+LOG_TWO_RUNS = pad_thermo_lines("""LIGGGHTS (Version LIGGGHTS-PUBLIC 3.8.0, compiled 2026-12-14)
 units si
 Setting up run at Mon Dec 14 03:00:00 2026
 Memory usage per processor = 5.3 Mbytes
-    Step    Atoms         KinEng       v_force      v_length 
-       0     5250            0            0        0.077 
-     100     5250    1.5e-07        0.5       0.0771 
+    Step    Atoms         KinEng       v_force      v_length
+       0     5250            0            0        0.077
+     100     5250    1.5e-07        0.5       0.0771
 WARNING: Particle 17 lost (../fix_wall_gran.cpp:560)
-     200     5250    2.5e-07          1.1      0.0772 
+     200     5250    2.5e-07          1.1      0.0772
 INFO: Particle insertion ins: inserted 0 particle templates
-     300     5250    3.5e-07          1.4      0.0773 
+     300     5250    3.5e-07          1.4      0.0773
 Loop time of 1.25 on 1 procs for 300 steps with 5250 atoms
 
 Pair  time (%) = 1.0 (80.0)
 Setting up run at Mon Dec 14 03:01:00 2026
-    Step    Atoms     v_force     v_length        v_extra 
-     300     5250          1.4       0.0773            7 
-     400     5250          1.2       0.0774            8 
-     500     5250         -nan       0.0775            9 
+    Step    Atoms     v_force     v_length        v_extra
+     300     5250          1.4       0.0773            7
+     400     5250          1.2       0.0774            8
+     500     5250         -nan       0.0775            9
 Loop time of 1.0 on 1 procs for 200 steps with 5250 atoms
-"""
+""")
 
 
 def thermo_log_text(columns: Sequence[str], table: np.ndarray) -> str:

@@ -1,0 +1,108 @@
+"""Hard cases that must stay numerically stable (small scale; issue 6).
+
+Pass means, for each case: no NaN or infinite value, no atom lost (`thermo_modify lost
+error` stops a run that loses one), kinetic energy bounded by the work put in, the
+largest overlap below the stated fraction of r_i (the model's `maxOverlap` guard stops
+the run otherwise; 0.2 here, 0.4 in the 20 m/s impact, where the whole ball decelerates
+through a few contacts), the intact bond count never rising without
+formation on, and 1 and 2 MPI ranks agreeing within a stated tolerance.
+"""
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import clusters
+from lmp import read_table, run_deck
+
+GUARD = "maxOverlap 0.2"
+IMPACT_GUARD = "maxOverlap 0.4"
+SQRT_M_OVER_K = math.sqrt(900 * 4 / 3 * math.pi * 5.5e-4**3 / 8.0e4)   # 2.80e-6 s
+DT_CRIT = 0.3 * SQRT_M_OVER_K
+
+
+def final_counts(out: str) -> tuple[int, ...]:
+    m = re.findall(r"^FINAL (\S+) (\S+) (\S+) (\S+)", out, re.M)
+    assert m, "no FINAL line"
+    return tuple(int(float(v)) for v in m[-1])
+
+
+def check_series(t: dict[str, np.ndarray], natoms: int, energy_in: float) -> None:
+    for name, col in t.items():
+        assert np.all(np.isfinite(col)), f"non-finite {name}"
+    assert np.all(t["atoms"] == natoms)
+    assert np.all(np.diff(t["intact"][1:]) <= 0), "intact bonds rose without formation"
+    assert (t["ke"] + t["erot"]).max() <= energy_in
+
+
+def tensile(workdir: Path, nprocs: int = 1, **variables: object) -> tuple[tuple[int, ...], dict]:
+    n = clusters.write_atoms(workdir, clusters.lattice_block(10, 4, 4))
+    out = run_deck("cluster_setup.in", workdir, {"pair_extra": GUARD, **variables}, nprocs=nprocs)
+    t = read_table(workdir / "series.txt")
+    assert np.all(t["atoms"] == n)
+    return final_counts(out), t
+
+
+def test_time_step_at_the_stability_limit(liggghts: Path, tmp_path: Path) -> None:
+    steps = int(6000 * 1e-7 / DT_CRIT)
+    counts, t = tensile(tmp_path, dt=f"{DT_CRIT * 0.999:.6e}", steps=steps, every=20)
+    for col in t.values():
+        assert np.all(np.isfinite(col))
+    assert np.all(np.diff(t["intact"][1:]) <= 0)
+    assert counts[0] > 0
+
+
+def test_ten_times_the_strain_rate(liggghts: Path, tmp_path: Path) -> None:
+    # the paper's 0.1 m/s over 77 mm is 1.3 /s; the 11 mm cluster at 0.5 m/s is 45 /s
+    # already; ten times that: 5 m/s, same end displacement
+    counts, t = tensile(tmp_path, v=5.0, steps=600, every=10)
+    assert np.all(np.diff(t["intact"][1:]) <= 0)
+    assert counts[0] > 0 and counts[0] + counts[1] == 768
+
+
+@pytest.mark.parametrize("nprocs", [1, pytest.param(2, marks=pytest.mark.mpi)])
+def test_fast_impact_breaks_many_bonds_stably(liggghts: Path, tmp_path: Path, nprocs: int) -> None:
+    n = clusters.write_atoms(tmp_path, clusters.lattice_ball(4.0), offset=(0.0, 0.0, 0.006))
+    v = 20.0
+    out = run_deck("cluster_impact.in", tmp_path, {"v": v, "pair_extra": IMPACT_GUARD, "every": 50},
+                   nprocs=nprocs)
+    t = read_table(tmp_path / "series.txt")
+    mass = 900 * 4 / 3 * math.pi * 5.5e-4**3
+    check_series(t, n, energy_in=0.5 * n * mass * v**2 * (1 + 1e-9))
+    broken, intact, _, _ = final_counts(out)
+    assert broken / (broken + intact) > 0.05         # many bonds broke at once
+
+
+@pytest.mark.mpi
+def test_fast_impact_one_and_two_ranks_agree(liggghts: Path, tmp_path: Path) -> None:
+    res = []
+    for nprocs in (1, 2):
+        d = tmp_path / str(nprocs)
+        clusters.write_atoms(d, clusters.lattice_ball(4.0), offset=(0.0, 0.0, 0.006))
+        res.append(final_counts(run_deck("cluster_impact.in", d, {"pair_extra": IMPACT_GUARD}, nprocs=nprocs)))
+    # a fragmenting impact is chaotic; the counts must agree within 2 %
+    assert res[1][0] == pytest.approx(res[0][0], rel=0.02)
+
+
+def test_softest_set_under_the_largest_load(liggghts: Path, tmp_path: Path) -> None:
+    n = clusters.write_atoms(tmp_path, clusters.lattice_block(4, 4, 6))
+    f = 0.015
+    # at 39 C the stability limit grows by 1/sqrt(f): use 0.3 dt_crit there
+    dt = 0.3 * DT_CRIT / math.sqrt(f)
+    steps = 20000
+    out = run_deck("cluster_squeeze.in", tmp_path, {"F": f, "p": 4700.0, "dt": f"{dt:.6e}", "steps": steps,
+                                                     "pair_extra": GUARD, "every": 200})
+    t = read_table(tmp_path / "series.txt")
+    z = read_table(tmp_path / "ztop.txt")
+    load = 4700.0 * (4 * 1.1e-3) ** 2
+    travel = z["ztop"][0] - z["ztop"].min()
+    check_series(t, n, energy_in=load * max(travel, 1e-12) * (1 + 1e-9))
+    assert z["ztop"][-1] < z["ztop"][0]                      # the load went in
+    # and the block came to rest: the top moved less than 1e-7 m over the last tenth
+    last = z["step"] > 0.9 * steps
+    assert np.ptp(z["ztop"][last]) < 1e-7
+    assert final_counts(out)[0] == 0                         # soft, not broken
