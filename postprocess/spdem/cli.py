@@ -30,6 +30,7 @@ import numpy as np
 
 from .dump import Frame, iter_dump, read_dumps
 from .errors import SpdemInputError
+from .stress_strain import YieldPoint
 from .targets import PAPER
 
 __all__ = ["build_parser", "main"]
@@ -64,7 +65,8 @@ def _cmd_dump_info(args: argparse.Namespace, out: TextIO) -> int:
         out.write(f"{name}\n")
         out.write(f"  frames: {len(frames)}  timesteps: {frames[0].timestep} .. {last.timestep}\n")
         out.write(f"  atoms per frame: {min(counts)} .. {max(counts)}\n")
-        out.write(f"  box (last frame): {last.box.tolist()}" + (f" tilt {last.tilt.tolist()}" if last.tilt is not None else "") + "\n")
+        tilt = f" tilt {last.tilt.tolist()}" if last.tilt is not None else ""
+        out.write(f"  box (last frame): {last.box.tolist()}{tilt}\n")
         out.write(f"  columns: {' '.join(last.names)}\n")
         if last.natoms:
             out.write(f"  {'column':<24}{'min':>14}{'max':>14}{'mean':>14}   (last frame)\n")
@@ -89,6 +91,10 @@ def _cmd_to_vtu(args: argparse.Namespace, out: TextIO) -> int:
 
 
 # ----------------------------------------------------------------------------- stress-strain
+def _point(p: YieldPoint | None) -> str:
+    return "n/a" if p is None else f"{p.stress:.4g} Pa at strain {p.strain:.4g}"
+
+
 def _cmd_stress_strain(args: argparse.Namespace, out: TextIO) -> int:
     from .log_series import stress_strain_series
     from .results import analyse_compression, analyse_tensile
@@ -96,11 +102,15 @@ def _cmd_stress_strain(args: argparse.Namespace, out: TextIO) -> int:
     outputs = _check_outputs(args.out, (".csv", ".png"))
     table, strain, stress = stress_strain_series(args.log, args.mode, args.force_col, args.length_col,
                                                  args.area0, args.length0)
+    if args.negate_force:
+        stress = -stress
     if args.mode == "tensile":
         res = analyse_tensile(strain, stress, failure_fraction=args.failure_fraction)
         y = res.yield_point
-        out.write(f"yield stress (0.2 % offset): {'n/a' if y is None else f'{y.stress:.4g} Pa at strain {y.strain:.4g}'}"
-                  f"   (paper {PAPER.tensile_yield_stress:.3g} Pa)\n")
+        lin = res.linear_limit
+        paper_yield = f"   (paper {PAPER.tensile_yield_stress:.3g} Pa)\n"
+        out.write(f"yield stress (0.2 % offset): {_point(y)}{paper_yield}")
+        out.write(f"end of linearity (5 % below the initial line): {_point(lin)}{paper_yield}")
         out.write(f"maximum stress: {res.max_stress:.4g} Pa at strain {res.strain_at_max:.4g}"
                   f"   (paper {PAPER.tensile_max_stress:.3g} Pa at {PAPER.tensile_strain_at_max:g})\n")
         el = res.elongation
@@ -259,6 +269,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--length0", type=float, default=None, metavar="L",
                    help="original length/height (m; default: first value)")
     s.add_argument("--out", nargs="+", default=[], metavar="FILE", help="output .csv and/or .png file(s)")
+    s.add_argument("--negate-force", action="store_true",
+                   help="flip the force sign (tension must be positive; compression uses |F| anyway)")
     s.add_argument("--failure-fraction", type=float, default=0.1,
                    help="elongation at failure: stress fallen to this fraction of the max (default 0.1)")
     s.add_argument("--plateau-lo", type=float, default=0.2, help="plateau strain window start (default 0.2)")

@@ -306,7 +306,7 @@ def _index_frames(data: bytes, path: Path) -> list[_FrameIndex]:
         raise SpdemInputError("does not start with 'ITEM: TIMESTEP'; not a text dump", path)
     bounds = starts[1:] + [len(data)]
     frames: list[_FrameIndex] = []
-    for k, (start, end) in enumerate(zip(starts, bounds)):
+    for k, (start, end) in enumerate(zip(starts, bounds, strict=True)):
         try:
             fi = _parse_header(data, start, end, k)
             _check_body(data, fi)
@@ -460,9 +460,9 @@ def read_dump(
     data = _read_bytes(p)
     index = _index_frames(data, p)
     cols = [_usecols(fi, columns, p) for fi in index]
-    jobs = [(fi.start, fi.end, fi.natoms, uc) for fi, uc in zip(index, cols)]
+    jobs = [(fi.start, fi.end, fi.natoms, uc) for fi, uc in zip(index, cols, strict=True)]
     tables = _parse_all(data, jobs, workers)
-    return [_make_frame(fi, uc, t, p) for fi, uc, t in zip(index, cols, tables)]
+    return [_make_frame(fi, uc, t, p) for fi, uc, t in zip(index, cols, tables, strict=True)]
 
 
 def iter_dump(path: StrPath, columns: Sequence[str] | None = None) -> Iterator[Frame]:

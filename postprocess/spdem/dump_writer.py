@@ -27,7 +27,7 @@ def write_frame(fh: TextIO, frame: Frame, float_format: str = "%.9g") -> None:
     boundary = " ".join(frame.boundary) if frame.boundary else "pp pp pp"
     if frame.tilt is not None:
         fh.write(f"ITEM: BOX BOUNDS xy xz yz {boundary}\n")
-        for (lo, hi), t in zip(frame.box, frame.tilt):
+        for (lo, hi), t in zip(frame.box, frame.tilt, strict=True):
             fh.write(f"{lo:.9g} {hi:.9g} {t:.9g}\n")
     else:
         fh.write(f"ITEM: BOX BOUNDS {boundary}\n")

@@ -29,7 +29,7 @@ def log_table(log: StrPath, columns: list[str], optional: tuple[str, ...] = ()) 
     for c in columns:  # name the first run lacking it
         for run in runs:
             run.column(c)
-    extra = [c for c in ("Step", *optional) if c not in columns and all(c in r for r in runs)]
+    extra = [c for c in ("Step", *optional) if c not in columns and all(r.has(c) for r in runs)]
     return concat_runs(runs, extra + list(columns))
 
 

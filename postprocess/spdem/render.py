@@ -57,6 +57,7 @@ __all__ = [
 ]
 
 AGGLOMERATE_COLUMN = "f_agglomerateID"
+DEFAULT_STYLE = RenderStyle()
 StrPath = str | PathLike[str]
 
 
@@ -128,7 +129,7 @@ def _finish(plotter: pv.Plotter, out: Path) -> np.ndarray:
     return image
 
 
-def render_frame(frame: Frame, out: StrPath, style: RenderStyle = RenderStyle(), title: str | None = None) -> Path:
+def render_frame(frame: Frame, out: StrPath, style: RenderStyle = DEFAULT_STYLE, title: str | None = None) -> Path:
     """Render one frame to the PNG ``out``; returns the path.
 
     Raises :class:`SpdemInputError` (naming file and column) if ``style.color_by`` is
@@ -153,7 +154,7 @@ def render_frame(frame: Frame, out: StrPath, style: RenderStyle = RenderStyle(),
 def render_series(
     frames: Sequence[Frame],
     out_dir: StrPath,
-    style: RenderStyle = RenderStyle(),
+    style: RenderStyle = DEFAULT_STYLE,
     stem: str = "frame",
     progress: bool = False,
 ) -> list[Path]:
@@ -170,7 +171,7 @@ def render_panels(
     frames: Sequence[Frame],
     out: StrPath,
     labels: Sequence[str] | None = None,
-    style: RenderStyle = RenderStyle(),
+    style: RenderStyle = DEFAULT_STYLE,
     centre_each: bool = False,
     layout: Literal["row", "column"] = "row",
 ) -> Path:

@@ -146,7 +146,7 @@ def camera_for_bounds(
     bounds: np.ndarray,
     view: str = "front",
     window_size: tuple[int, int] = (800, 1000),
-    margin: float = 1.06,
+    margin: float = 1.10,
     left_fraction: float = 1.0,
 ) -> Camera:
     """A camera looking at the centre of ``bounds`` from ``view`` that fits the box in the picture.

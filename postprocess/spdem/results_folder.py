@@ -27,13 +27,23 @@ from pathlib import Path
 
 import numpy as np
 
-from .bonds import BROKEN_BONDS_COLUMN, INTACT_BONDS_COLUMN, broken_bonds_vs_strain, mean_coordination
+from .bonds import (
+    BROKEN_BONDS_COLUMN,
+    INTACT_BONDS_COLUMN,
+    broken_bonds_vs_strain,
+    mean_coordination,
+)
 from .dump import Frame, read_dumps
 from .errors import SpdemInputError
 from .log_series import porosity_series, stress_strain_series
 from .porosity import PorosityCase
 from .report import build_report
-from .results import CompressionResult, TensileResult, analyse_compression, analyse_tensile
+from .results import (
+    CompressionResult,
+    TensileResult,
+    analyse_compression,
+    analyse_tensile,
+)
 from .targets import PAPER
 
 __all__ = ["Conventions", "FolderContents", "find_dumps", "find_log", "read_results_folder", "report_from_folder"]
@@ -185,7 +195,11 @@ def _nearest(frames: list[tuple[float, Frame]], targets: Sequence[float]) -> lis
 
 
 def _pictures(contents: FolderContents, out: Path) -> list[tuple[str, Path]]:
-    from .render import pick_central_agglomerate, render_agglomerate_series, render_panels
+    from .render import (
+        pick_central_agglomerate,
+        render_agglomerate_series,
+        render_panels,
+    )
     from .render_style import RenderStyle
 
     pics: list[tuple[str, Path]] = []
@@ -208,15 +222,15 @@ def _pictures(contents: FolderContents, out: Path) -> list[tuple[str, Path]]:
         pics.append((f"{name.capitalize()} test coloured by broken bonds per particle ({fig})", path))
     for temp in sorted({t for t, _ in contents.bed_final_frames}):
         keys = sorted(k for k in contents.bed_final_frames if k[0] == temp)
-        frames = [contents.bed_final_frames[k] for k in keys]
+        beds = [contents.bed_final_frames[k] for k in keys]
         labels = [f"{load:g} kPa" for _, load in keys]
-        if not all(f.has("f_agglomerateID") for f in frames):
+        if not all(f.has("f_agglomerateID") for f in beds):
             continue
         style = RenderStyle(color_by="f_agglomerateID", window_size=(360, 640))
-        path = render_panels(frames, pic_dir / f"bed_{temp:g}C.png", labels, style)
+        path = render_panels(beds, pic_dir / f"bed_{temp:g}C.png", labels, style)
         pics.append((f"Final beds at {temp:g} C coloured by agglomerate (Figure 9)", path))
-        agg = pick_central_agglomerate(frames[0])
-        path = render_agglomerate_series(frames, agg, pic_dir / f"agglomerate_{agg}_{temp:g}C.png", labels)
+        agg = pick_central_agglomerate(beds[0])
+        path = render_agglomerate_series(beds, agg, pic_dir / f"agglomerate_{agg}_{temp:g}C.png", labels)
         pics.append((f"Agglomerate {agg} (near the bed centre) at {temp:g} C (Figure 10)", path))
     return pics
 

@@ -21,6 +21,9 @@ Rules:
   warning naming the file and line;
 * each run may have its own columns; :func:`concat_runs` joins runs on the columns
   they share;
+* LIGGGHTS 3.8 prints thermo headers without the ``v_``/``c_``/``f_`` prefix of the
+  ``thermo_style`` keyword (``v_force`` appears as ``force``, ``c_rke`` as ``rke``), so a
+  column asked for by either spelling is found (:meth:`ThermoRun.resolve`);
 * a missing or empty file, a log with no table, or an absent column raises
   :class:`~spdem.errors.SpdemInputError` naming the file (and the column).
 """
@@ -58,6 +61,18 @@ class ThermoRun(dict[str, np.ndarray]):
         self.source = source
         self.line = line
 
+    def resolve(self, name: str) -> str | None:
+        """The key under which column ``name`` is stored, trying the other spelling of a
+        ``v_``/``c_``/``f_`` prefix (LIGGGHTS drops it in headers); ``None`` if absent."""
+        for key in _spellings(name):
+            if key in self:
+                return key
+        return None
+
+    def has(self, name: str) -> bool:
+        """True if column ``name`` (in either spelling) is present."""
+        return self.resolve(name) is not None
+
     @property
     def nrows(self) -> int:
         """Number of rows."""
@@ -66,16 +81,25 @@ class ThermoRun(dict[str, np.ndarray]):
         return 0
 
     def column(self, name: str) -> np.ndarray:
-        """The column ``name``; raises :class:`SpdemInputError` naming file and column if absent."""
-        try:
-            return self[name]
-        except KeyError:
-            where = f"thermo table at line {self.line}" if self.line else "thermo table"
-            raise SpdemInputError(
-                f"{where}: no column '{name}' (columns: {' '.join(self)})",
-                self.source or None,
-                column=name,
-            ) from None
+        """The column ``name`` (either prefix spelling); raises :class:`SpdemInputError`
+        naming the file and column if absent."""
+        key = self.resolve(name)
+        if key is not None:
+            return self[key]
+        where = f"thermo table at line {self.line}" if self.line else "thermo table"
+        raise SpdemInputError(
+            f"{where}: no column '{name}' (columns: {' '.join(self)})", self.source or None, column=name
+        )
+
+
+_PREFIXES = ("v_", "c_", "f_")
+
+
+def _spellings(name: str) -> list[str]:
+    """``name`` first, then the same column with the ``v_``/``c_``/``f_`` prefix removed or added."""
+    if name.startswith(_PREFIXES):
+        return [name, name[2:]]
+    return [name] + [p + name for p in _PREFIXES]
 
 
 def _column_names(words: list[str]) -> list[str]:
@@ -181,7 +205,7 @@ def concat_runs(
         if drop_repeated_steps and last_step is not None and "Step" in run and run.nrows:
             start = 1 if run["Step"][0] == last_step else 0
         for c in keep:
-            parts[c].append(run[c][start:])
+            parts[c].append(run.column(c)[start:])
         if "Step" in run and run.nrows:
             last_step = float(run["Step"][-1])
     joined = {c: (np.concatenate(v) if v else np.empty(0)) for c, v in parts.items()}

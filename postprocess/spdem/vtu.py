@@ -15,10 +15,10 @@ given) as its time value.
 from __future__ import annotations
 
 import re
+import xml.etree.ElementTree as ET
 from collections.abc import Iterable, Mapping
 from os import PathLike
 from pathlib import Path
-import xml.etree.ElementTree as ET
 from xml.sax.saxutils import quoteattr
 
 import meshio
@@ -85,9 +85,9 @@ def frame_point_data(
         m = _INDEXED.match(name)
         if m:
             bases.setdefault(m["base"], []).append(name)
-    for base, names in bases.items():
+    for base, members in bases.items():
         triple = [f"{base}[{i}]" for i in (1, 2, 3)]
-        if set(triple) <= set(names) and not (set(triple) & used):
+        if set(triple) <= set(members) and not (set(triple) & used):
             data[base] = frame.vector(*triple)
             used.update(triple)
     for name, values in cols.items():
@@ -132,7 +132,7 @@ def write_pvd(path: StrPath, entries: Iterable[tuple[float, StrPath]]) -> Path:
                 f = f.relative_to(out.parent.resolve())
             except ValueError:
                 pass
-        lines.append(f'    <DataSet timestep="{time:.17g}" group="" part="0" file={quoteattr(f.as_posix())}/>')
+        lines.append(f'    <DataSet timestep="{time:.12g}" group="" part="0" file={quoteattr(f.as_posix())}/>')
     lines += ["  </Collection>", "</VTKFile>", ""]
     out.write_text("\n".join(lines))
     return out

@@ -38,7 +38,7 @@ def test_camera_frames_the_box() -> None:
     assert focal == pytest.approx((0, 0, 5)) and up == pytest.approx((0, 0, 1))
     assert pos[1] < -1 and pos[0] == pytest.approx(0) and pos[2] == pytest.approx(5)
     # half height 5 * margin seen at 15 degrees: distance from the front face
-    assert -pos[1] - 1 == pytest.approx(5 * 1.06 / np.tan(np.radians(15)))
+    assert -pos[1] - 1 == pytest.approx(5 * 1.10 / np.tan(np.radians(15)))
 
 
 def test_categorical_colors_repeat_palette() -> None:
