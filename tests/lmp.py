@@ -9,6 +9,7 @@ tables that the decks write with `fix print ... title "col col ..."`.
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -71,3 +72,10 @@ def read_table(path: Path) -> dict[str, np.ndarray]:
     data = np.genfromtxt(path, names=True)
     data = np.atleast_1d(data)
     return {name: np.asarray(data[name], dtype=float) for name in data.dtype.names}
+
+
+def final_counts(out: str) -> tuple[int, ...]:
+    """Bond counts of the deck's last `print "FINAL broken intact tension shear"` line."""
+    m = re.findall(r"^FINAL (\S+) (\S+) (\S+) (\S+)", out, re.M)
+    assert m, "the deck printed no FINAL line"
+    return tuple(int(float(v)) for v in m[-1])

@@ -7,14 +7,13 @@ positions (to round-off) as one straight run.
 """
 from __future__ import annotations
 
-import re
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 import clusters
-from lmp import run_deck
+from lmp import final_counts, run_deck
 
 NX, NY, NZ = 10, 4, 4
 BONDS = 2 * ((NX - 1) * NY * NZ + NX * (NY - 1) * NZ + NX * NY * (NZ - 1))  # per-atom sum
@@ -22,12 +21,6 @@ BONDS = 2 * ((NX - 1) * NY * NZ + NX * (NY - 1) * NZ + NX * NY * (NZ - 1))  # pe
 
 def write_atoms(workdir: Path) -> None:
     clusters.write_atoms(workdir, clusters.lattice_block(NX, NY, NZ))
-
-
-def final_counts(out: str) -> tuple[int, ...]:
-    m = re.findall(r"^FINAL (\S+) (\S+) (\S+) (\S+)", out, re.M)
-    assert m, "the deck printed no FINAL line"
-    return tuple(int(float(v)) for v in m[-1])
 
 
 def positions(workdir: Path) -> np.ndarray:

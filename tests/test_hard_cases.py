@@ -10,25 +10,18 @@ formation on, and 1 and 2 MPI ranks agreeing within a stated tolerance.
 from __future__ import annotations
 
 import math
-import re
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 import clusters
-from lmp import read_table, run_deck
+from lmp import final_counts, read_table, run_deck
 
 GUARD = "maxOverlap 0.2"
 IMPACT_GUARD = "maxOverlap 0.4"
 SQRT_M_OVER_K = math.sqrt(900 * 4 / 3 * math.pi * 5.5e-4**3 / 8.0e4)   # 2.80e-6 s
 DT_CRIT = 0.3 * SQRT_M_OVER_K
-
-
-def final_counts(out: str) -> tuple[int, ...]:
-    m = re.findall(r"^FINAL (\S+) (\S+) (\S+) (\S+)", out, re.M)
-    assert m, "no FINAL line"
-    return tuple(int(float(v)) for v in m[-1])
 
 
 def check_series(t: dict[str, np.ndarray], natoms: int, energy_in: float) -> None:
