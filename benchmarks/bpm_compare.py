@@ -46,12 +46,22 @@ LENGTH0 = 0.077
 
 
 def lammps_exe() -> Path:
-    exe = LAMMPS_VENV / "bin" / "lmp"
-    if not exe.exists():
+    """The LAMMPS executable itself (not the Python launcher, so that valgrind counts it),
+    with the wheel's MPICH library directory put on LD_LIBRARY_PATH as the launcher does."""
+    py = LAMMPS_VENV / "bin" / "python"
+    if not (LAMMPS_VENV / "bin" / "lmp").exists():
         print(f"[bpm] installing LAMMPS into {LAMMPS_VENV} (pip install lammps mpich)", flush=True)
         subprocess.run([sys.executable, "-m", "venv", str(LAMMPS_VENV)], check=True)
         subprocess.run([str(LAMMPS_VENV / "bin" / "pip"), "install", "-q", "lammps", "mpich"], check=True)
-    return exe
+    if "SPDEM_LAMMPS_EXE" not in os.environ:
+        probe = ("import os, lammps; from importlib import metadata; "
+                 "m=[p for p in metadata.files('mpich') if 'libmpi.so' in str(p)][0].locate().parent; "
+                 "print(os.path.join(os.path.dirname(lammps.__file__), 'lmp')); print(m)")
+        exe, libdir = subprocess.run([str(py), "-c", probe], capture_output=True, text=True,
+                                     check=True).stdout.split()
+        os.environ["SPDEM_LAMMPS_EXE"] = exe
+        os.environ["LD_LIBRARY_PATH"] = ":".join(filter(None, [os.environ.get("LD_LIBRARY_PATH"), libdir]))
+    return Path(os.environ["SPDEM_LAMMPS_EXE"])
 
 
 def run(cmd: list[str], cwd: Path, valgrind: bool = False) -> str:
