@@ -229,6 +229,10 @@ namespace ContactModels
         }
       }
       damping_scale = damping_follows_factor ? sqrt(factor) : 1.0;
+      // arrays and numbers the pair loop reads, fetched once per pass
+      pass.omega = atom->omega; pass.rmass = atom->rmass; pass.mass = atom->mass;
+      pass.nlocal = atom->nlocal; pass.dt = update->dt;
+      pass.intact = fix_intact->vector_atom;
       if (!sidata.computeflag) return;
       forming = bond_form_until >= update->ntimestep;
       if (forming && neighbor->ago == 0 && fix_agglomerate) fix_agglomerate->do_forward_comm();
@@ -328,7 +332,7 @@ namespace ContactModels
     inline void count(FixPropertyAtom *fix, int i, int j)
     {
       fix->vector_atom[i] += 1.0;
-      if (j < atom->nlocal) fix->vector_atom[j] += 1.0;
+      if (j < pass.nlocal) fix->vector_atom[j] += 1.0;
     }
 
     void blow_up(const SurfacesCloseData &d, const char *what, double value)
@@ -354,10 +358,10 @@ namespace ContactModels
       g.r = sqrt(d.rsq);
       g.rinv = 1.0 / g.r;
       g.en[0] = d.delta[0] * g.rinv; g.en[1] = d.delta[1] * g.rinv; g.en[2] = d.delta[2] * g.rinv;
-      const double mi = atom->rmass ? atom->rmass[i] : atom->mass[d.itype];
-      const double mj = atom->rmass ? atom->rmass[j] : atom->mass[d.jtype];
+      const double mi = pass.rmass ? pass.rmass[i] : pass.mass[d.itype];
+      const double mj = pass.rmass ? pass.rmass[j] : pass.mass[d.jtype];
       g.meff = mi * mj / (mi + mj);
-      const double *vi = d.v_i, *vj = d.v_j, *wi = atom->omega[i], *wj = atom->omega[j];
+      const double *vi = d.v_i, *vj = d.v_j, *wi = pass.omega[i], *wj = pass.omega[j];
       const double vr0 = vi[0] - vj[0], vr1 = vi[1] - vj[1], vr2 = vi[2] - vj[2];
       g.vn = vr0 * g.en[0] + vr1 * g.en[1] + vr2 * g.en[2];
       g.deltan = d.radsum - g.r;
@@ -421,7 +425,7 @@ namespace ContactModels
       // tangential spring: increment, then keep it in the tangent plane
       double * const shear = &hist[h_shear];
       if (update_springs) {
-        const double dt = update->dt;
+        const double dt = pass.dt;
         shear[0] += vt0 * dt; shear[1] += vt1 * dt; shear[2] += vt2 * dt;
         const double sn = shear[0] * en0 + shear[1] * en1 + shear[2] * en2;
         shear[0] -= sn * en0; shear[1] -= sn * en1; shear[2] -= sn * en2;
@@ -450,8 +454,11 @@ namespace ContactModels
         } else {
           Fn = Fn_el - gamman * vn;
           Ft0 -= gammat * vt0; Ft1 -= gammat * vt1; Ft2 -= gammat * vt2;
-          if (update_state) count(fix_intact, i, j);
-          bond_moments(hist, en0, en1, en2, atom->omega[i], atom->omega[j], kn, kt, gamman, gammat, rmin, update_springs, fi, fj);
+          if (update_state) {
+            pass.intact[i] += 1.0;
+            if (j < pass.nlocal) pass.intact[j] += 1.0;
+          }
+          bond_moments(hist, en0, en1, en2, pass.omega[i], pass.omega[j], kn, kt, gamman, gammat, rmin, update_springs, fi, fj);
         }
       }
       if (state != BONDED) {
@@ -494,7 +501,7 @@ namespace ContactModels
       const double wr0 = w0 - wn * en0, wr1 = w1 - wn * en1, wr2 = w2 - wn * en2;
       double * const roll = &hist[h_roll];
       if (update_springs) {
-        const double dt = update->dt;
+        const double dt = pass.dt;
         roll[0] += wr0 * dt; roll[1] += wr1 * dt; roll[2] += wr2 * dt;
         const double rn = roll[0] * en0 + roll[1] * en1 + roll[2] * en2;
         roll[0] -= rn * en0; roll[1] -= rn * en1; roll[2] -= rn * en2;
@@ -522,6 +529,11 @@ namespace ContactModels
     bigint bond_form_until;
     double bond_gap, roll_factor, twist_factor, max_overlap;
     bool forming;
+    struct Pass {
+      double **omega, *rmass, *mass, *intact;
+      int nlocal;
+      double dt;
+    } pass;                 // set in beginPass for the pair loop
     double damping_scale;   // sqrt(factor) with dampingFollowsTemperature, else 1
     // history offsets
     int h_state, h_shear, h_roll, h_twist, h_length;
