@@ -77,7 +77,7 @@ def main() -> None:
     ns = np.array(sorted(mem))
     rss = np.array([mem[n] for n in ns], dtype=float)
     slope = np.polyfit(ns, rss, 1)[0] if len(ns) > 1 and np.all(rss > 0) else float("nan")
-    lines = ["| sub-particles | steps | us per 1000 atom-steps (1 rank) | atom-steps/s | parallel efficiency 2 ranks | memory (MB) |",
+    lines = ["| sub-particles | steps | ns per atom-step (1 rank) | atom-steps/s | parallel efficiency 2 ranks | memory (MB) |",
              "|---|---|---|---|---|---|"]
     for n, steps, c, e in rows:
         lines.append(f"| {n} | {steps} | {1e9 * c:.1f} | {1 / c:.3g} | {'-' if e is None else f'{e:.0%}'} "
