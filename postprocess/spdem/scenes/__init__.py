@@ -1,0 +1,11 @@
+"""Scene decks of the sub-particle DEM toolkit: render, sweep and run LIGGGHTS decks.
+
+``python -m spdem.scenes --help``; the templates live in the repository's templates/
+folder, the rendered default decks in decks/ (see docs/scenes.md).
+"""
+
+from .errors import SceneError
+from .render import render, render_text
+from .scenes import SCENES, get_scene
+
+__all__ = ["SCENES", "SceneError", "get_scene", "render", "render_text"]

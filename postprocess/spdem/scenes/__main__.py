@@ -1,0 +1,231 @@
+"""Command line: ``python -m spdem.scenes {list,render,run,sweep,templates,effects,demo} ...``.
+
+Examples::
+
+    python -m spdem.scenes list                      # scenes and what each one switches on
+    python -m spdem.scenes list tensile              # its parameters, defaults and help
+    python -m spdem.scenes render tensile --out runs/tensile --set pull_speed=0.05
+    python -m spdem.scenes render tensile --out runs/tensile --run --np 2
+    python -m spdem.scenes run runs/tensile          # run (or resume) a rendered directory
+    python -m spdem.scenes sweep bed_compression --out runs/sweep --set bed=runs/bed \\
+        --vary temperature=35,37,39 --vary load=0.5,1.4,2.8 --np 1 --jobs 2
+    python -m spdem.scenes templates --scale reduced # (re)make templates/agglomerates/
+    python -m spdem.scenes effects --out runs/effects   # saving against an 'everything on' deck
+
+Bad input (unknown scene or parameter, a negative load, an impossible packing fraction,
+a missing template file, a time step above the stability limit, ...) prints one line
+``spdem.scenes: error: parameter 'NAME': ...`` and exits with code 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+from .errors import SceneError
+
+
+def _pairs(items: list[str] | None, what: str) -> dict[str, str]:
+    out: dict[str, str] = {}
+    for item in items or []:
+        if "=" not in item:
+            raise SceneError(what, f"expected NAME=VALUE, got {item!r}")
+        k, v = item.split("=", 1)
+        out[k.strip()] = v.strip()
+    return out
+
+
+def _vary(items: list[str] | None) -> dict[str, list[str]]:
+    return {k: [x for x in v.split(",") if x != ""] for k, v in _pairs(items, "vary").items()}
+
+
+def _parse_vary_values(scene: str, vary: dict[str, list[str]]) -> dict[str, list[Any]]:
+    from .scenes import get_scene
+    spec = get_scene(scene).all_params()
+    out: dict[str, list[Any]] = {}
+    for k, vals in vary.items():
+        if k not in spec:
+            raise SceneError(k, f"unknown parameter for scene '{scene}' (known: {', '.join(sorted(spec))})")
+        if not vals:
+            raise SceneError(k, "no values given to vary")
+        out[k] = [spec[k].parse(k, x) for x in vals]
+    return out
+
+
+def cmd_list(args: argparse.Namespace) -> int:
+    from .render import render_text
+    from .scenes import SCENES, get_scene
+    if args.scene:
+        sc = get_scene(args.scene)
+        print(f"{sc.name}: {sc.title}\n")
+        for k, p in sorted(sc.all_params().items()):
+            d = p.default if not isinstance(p.default, float) else f"{p.default:g}"
+            ch = f" [{'|'.join(p.choices)}]" if p.choices else ""
+            print(f"  {k:<20} default {d!s:<14} {p.help}{ch}")
+        return 0
+    for name, sc in SCENES.items():
+        print(f"{name:<16} {sc.title}")
+        try:
+            vals = {"bed": args.bed} if name == "bed_compression" else {}
+            if name != "bed_compression" or args.bed:
+                _, ctx = render_text(name, vals)
+                for k, v in ctx["effects"].items():
+                    print(f"    {k:<14} {v}")
+        except SceneError as exc:
+            print(f"    (effects need inputs: {exc})")
+    return 0
+
+
+def cmd_render(args: argparse.Namespace) -> int:
+    from .render import render
+    from .runner import run_dir, summary
+    values = _pairs(args.set, "set")
+    deck = render(args.scene, values, Path(args.out))
+    print(f"rendered {deck}")
+    if args.run:
+        r = run_dir(Path(args.out), nprocs=args.np, timeout=args.timeout, force=True)
+        print(summary([r]))
+        return 0 if r.ok else 1
+    return 0
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from .runner import run_dir, run_many, summary
+    dirs = [Path(d) for d in args.rundirs]
+    if len(dirs) == 1:
+        res = [run_dir(dirs[0], nprocs=args.np, timeout=args.timeout, force=args.force)]
+    else:
+        res = run_many(dirs, nprocs=args.np, jobs=args.jobs, timeout=args.timeout)
+    print(summary(res))
+    return 0 if all(r.ok for r in res) else 1
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    from .runner import render_sweep, run_many, summary
+    base = _pairs(args.set, "set")
+    vary = _parse_vary_values(args.scene, _vary(args.vary))
+    dirs = render_sweep(args.scene, base, vary, Path(args.out))
+    print(f"{len(dirs)} run directories under {args.out}")
+    if args.dry_run:
+        for d in dirs:
+            print(f"  {d}")
+        return 0
+    res = run_many(dirs, nprocs=args.np, jobs=args.jobs, timeout=args.timeout, desc=f"{args.scene} sweep")
+    print(summary(res))
+    return 0 if all(r.ok for r in res) else 1
+
+
+def cmd_templates(args: argparse.Namespace) -> int:
+    from .pipeline import make_templates
+    made = make_templates(args.scale, Path(args.work), nprocs=args.np, jobs=args.jobs,
+                          sub_per_radius=args.sub_per_radius, install=not args.no_install)
+    for name, m in made.items():
+        print(f"{name}: {json.dumps(m)}")
+    return 0
+
+
+def cmd_effects(args: argparse.Namespace) -> int:
+    from .pipeline import effects_saving
+    res = effects_saving(Path(args.out), scene=args.scene, repeats=args.repeats, nprocs=args.np)
+    print(json.dumps(res, indent=1))
+    return 0
+
+
+def cmd_demo(args: argparse.Namespace) -> int:
+    from .pipeline import demo
+    return demo(Path(args.out), work=Path(args.work), loads=args.loads, temperatures=args.temperatures,
+                extra_temperatures=args.extra_temperatures, extra_loads=args.extra_loads,
+                nprocs=args.np, jobs=args.jobs, budget=args.budget,
+                bed_values={"max_time": args.bed_max_time, **_pairs(args.bed_set, "bed-set")},
+                load_values={"max_time": args.load_max_time, **_pairs(args.load_set, "load-set")},
+                scale_values={"scale": "reduced", **({"sub_per_radius": args.sub_per_radius} if args.sub_per_radius else {})})
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="python -m spdem.scenes", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="cmd", required=True)
+
+    p = sub.add_parser("list", help="scenes and their effects, or one scene's parameters")
+    p.add_argument("scene", nargs="?", help="show this scene's parameters")
+    p.add_argument("--bed", help="bed_generation run directory (to show bed_compression's effects)")
+    p.set_defaults(func=cmd_list)
+
+    p = sub.add_parser("render", help="render one scene into a run directory (deck, inputs, manifest.json)")
+    p.add_argument("scene")
+    p.add_argument("--out", required=True, help="run directory")
+    p.add_argument("--set", "-s", action="append", metavar="NAME=VALUE", help="parameter value (repeatable)")
+    p.add_argument("--run", action="store_true", help="run it after rendering")
+    p.add_argument("--np", type=int, default=1, help="MPI ranks (default 1)")
+    p.add_argument("--timeout", type=float, default=None, help="seconds")
+    p.set_defaults(func=cmd_render)
+
+    p = sub.add_parser("run", help="run (or resume) rendered run directories")
+    p.add_argument("rundirs", nargs="+")
+    p.add_argument("--np", type=int, default=1, help="MPI ranks per run")
+    p.add_argument("--jobs", type=int, default=1, help="runs at the same time")
+    p.add_argument("--timeout", type=float, default=None)
+    p.add_argument("--force", action="store_true", help="run again even if finished")
+    p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser("sweep", help="one run directory per combination; run them (resumable)")
+    p.add_argument("scene")
+    p.add_argument("--out", required=True, help="folder of the run directories")
+    p.add_argument("--set", "-s", action="append", metavar="NAME=VALUE", help="fixed parameter (repeatable)")
+    p.add_argument("--vary", "-v", action="append", metavar="NAME=V1,V2,...", help="varied parameter (repeatable: a grid)")
+    p.add_argument("--np", type=int, default=1, help="MPI ranks per run")
+    p.add_argument("--jobs", type=int, default=1, help="runs at the same time")
+    p.add_argument("--timeout", type=float, default=None, help="seconds per run")
+    p.add_argument("--dry-run", action="store_true", help="render only")
+    p.set_defaults(func=cmd_sweep)
+
+    p = sub.add_parser("templates", help="make the agglomerate templates (sphere 5.5 mm, 7.5 mm, cylinder) for a scale")
+    p.add_argument("--scale", default="reduced", choices=("reduced", "paper"))
+    p.add_argument("--sub-per-radius", type=float, default=None)
+    p.add_argument("--work", default="results/templates", help="where the agglomerate runs go")
+    p.add_argument("--np", type=int, default=1)
+    p.add_argument("--jobs", type=int, default=2)
+    p.add_argument("--no-install", action="store_true", help="do not copy into templates/agglomerates/")
+    p.set_defaults(func=cmd_templates)
+
+    p = sub.add_parser("effects", help="wall-time ratio of a scene's deck against its 'everything on' deck")
+    p.add_argument("--out", required=True)
+    p.add_argument("--scene", default="tensile")
+    p.add_argument("--repeats", type=int, default=2)
+    p.add_argument("--np", type=int, default=1)
+    p.set_defaults(func=cmd_effects)
+
+    p = sub.add_parser("demo", help="the reduced-scale pipeline end to end (scripts/demo.sh)")
+    p.add_argument("--out", default="results/demo", help="results folder")
+    p.add_argument("--work", default="results/demo/runs", help="run directories")
+    p.add_argument("--temperatures", type=float, nargs="+", default=[35.0])
+    p.add_argument("--loads", type=float, nargs="+", default=[0.5, 1.4, 2.8])
+    p.add_argument("--extra-temperatures", type=float, nargs="*", default=[37.0, 39.0],
+                   help="run these too if the time budget allows")
+    p.add_argument("--extra-loads", type=float, nargs="*", default=[1.4], help="loads of the extra temperatures")
+    p.add_argument("--np", type=int, default=2, help="MPI ranks of the big runs")
+    p.add_argument("--jobs", type=int, default=2, help="concurrent runs of the sweeps")
+    p.add_argument("--budget", type=float, default=1200.0, help="seconds; extra temperatures only if they fit")
+    p.add_argument("--sub-per-radius", type=float, default=None, help="reduced scale: sub-particle radii per agglomerate radius (5)")
+    p.add_argument("--bed-max-time", type=float, default=0.1, help="bed settling time cap (s) before the final rest check")
+    p.add_argument("--load-max-time", type=float, default=0.15, help="longest loaded time of a bed compression (s)")
+    p.add_argument("--bed-set", action="append", metavar="NAME=VALUE", help="more bed_generation parameters")
+    p.add_argument("--load-set", action="append", metavar="NAME=VALUE", help="more bed_compression parameters")
+    p.set_defaults(func=cmd_demo)
+    return ap
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except SceneError as exc:
+        print(f"spdem.scenes: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,211 @@
+"""Material parameters, temperature sets, the two scales and the time-step rule.
+
+Everything here is plain arithmetic on the paper's Table 1 and Table 2 (SI units); the
+jinja2 templates only print what this module computes, so the numbers have one source.
+
+Temperature (Table 2): the four sets at 30, 35, 37 and 39 C are used exactly; any other
+temperature takes the log-linear fit of the three softened points,
+``ln f = -0.52 (T - 31.0 C)`` (capped at f = 1 below the softening start, 31 C), and is
+refused outside [30, 39] C unless extrapolation is allowed explicitly.
+
+Scales: ``paper`` uses Table 1 as it stands (r_i = 0.55 mm, ten sub-particle radii per
+agglomerate radius of 5.5 mm). ``reduced`` uses coarser sub-particles, ``sub_per_radius``
+of them per agglomerate radius (default 5, r_i = 1.1 mm), rescaled so that an
+agglomerate keeps its stiffness and strength: with s = r_i / 0.55 mm,
+K_N and K_T scale with s (a Young's modulus ~ K_N / r_i is kept), the bond strengths
+R_NB and R_TB with s^2 (a stress ~ R / r_i^2 is kept), mu and the density are unchanged.
+
+Damping: mass-scaled ``gamman`` (LIGGGHTS' name, 1/s) chosen from a normal restitution
+coefficient e of a pair of equal sub-particles: for the linear spring-dashpot with
+C_N = gamman m_eff, zeta = C_N / (2 sqrt(K_N m_eff)) and e = exp(-pi zeta / sqrt(1 -
+zeta^2)), so zeta = -ln e / sqrt(pi^2 + ln^2 e) and gamman = 2 zeta sqrt(K_N / m_eff),
+m_eff = m / 2. ``gammat`` = ``gamman``. The contact model scales the damping with
+sqrt(f) (constant damping ratio) when the temperature factor f changes.
+
+Time step: the contact model refuses dt above its stability limit
+dt_crit = C sqrt(m_min / k_max), k_max = f max(K_N, 2.5 K_T), with C read from the model's
+source (``dt_crit_coeff()`` in plugin/normal_model_hooke_bond.h, 0.3 when written). That
+limit holds without damping; with the contact damping, bonded agglomerates were measured
+to break up at smaller steps, so the renderer's limit is dt_crit exp(-2.6 zeta) (zeta the
+damping ratio; see ``dt_limit``). Decks use dt = ``dt_factor`` sqrt(m_min / k_max) with
+dt_factor = 0.1 by default (the paper's 1e-7 s is 0.036 sqrt(m/k)); a time step given by
+hand above the limit is refused here with the limit in the message.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+from .errors import SceneError
+
+# ---------------------------------------------------------------- paper, Table 1 and 2
+PAPER_R_SUB = 5.5e-4        # m
+PAPER_R_AGG = 5.5e-3        # m (bed agglomerates)
+PAPER_DENSITY = 900.0       # kg/m3
+PAPER_KN = 8.0e4            # N/m
+PAPER_RNB = 1.6             # N
+PAPER_RTB = 1.6             # N
+PAPER_MU = 0.04
+PAPER_DT = 1.0e-7           # s (Table 1; decks use the dt rule below)
+TABLE2 = {30.0: 1.0, 35.0: 0.12, 37.0: 0.05, 39.0: 0.015}
+FIT_SLOPE = -0.52           # 1/C, ln f = FIT_SLOPE (T - FIT_T0)
+FIT_T0 = 31.0               # C, softening start of the fit
+T_RANGE = (30.0, 39.0)
+
+ROOT = Path(__file__).resolve().parents[3]
+MODEL_SOURCE = ROOT / "plugin" / "normal_model_hooke_bond.h"
+DEFAULT_DT_CRIT_COEFF = 0.3
+
+
+def dt_crit_coeff(source: Path = MODEL_SOURCE) -> float:
+    """C in the model's dt_crit = C sqrt(m_min/k_max), read from the plugin source."""
+    try:
+        text = source.read_text()
+    except OSError:
+        return DEFAULT_DT_CRIT_COEFF
+    m = re.search(r"dt_crit_coeff\(\)\s*\{\s*return\s*([0-9.eE+-]+)\s*;", text)
+    return float(m.group(1)) if m else DEFAULT_DT_CRIT_COEFF
+
+
+# ---------------------------------------------------------------- temperature
+def temperature_factor(temperature: float, allow_extrapolation: bool = False) -> tuple[float, str]:
+    """(f, source) for a temperature in C: Table 2 exactly, else the log-linear fit."""
+    t = float(temperature)
+    if not math.isfinite(t):
+        raise SceneError("temperature", f"must be a number in C, got {temperature!r}")
+    for t2, f in TABLE2.items():
+        if abs(t - t2) < 1e-9:
+            return f, f"Table 2 ({t2:g} C)"
+    lo, hi = T_RANGE
+    if not (lo <= t <= hi) and not allow_extrapolation:
+        raise SceneError(
+            "temperature",
+            f"{t:g} C is outside the paper's range [{lo:g}, {hi:g}] C (Table 2 and its fit); "
+            "set allow_extrapolation=true to use the fit ln f = -0.52 (T - 31 C) there")
+    f = min(1.0, math.exp(FIT_SLOPE * (t - FIT_T0)))
+    return f, f"fit ln f = {FIT_SLOPE:g} (T - {FIT_T0:g} C), capped at 1"
+
+
+# ---------------------------------------------------------------- scales and material
+@dataclass(frozen=True)
+class Material:
+    """Sub-particle parameters at the base temperature (30 C, f = 1) for one scale."""
+
+    scale: str
+    sub_per_radius: float     # agglomerate radius (5.5 mm) / r_sub
+    r_sub: float              # m
+    density: float            # kg/m3
+    kn: float                 # N/m
+    kt: float                 # N/m
+    rnb: float                # N
+    rtb: float                # N
+    mu: float
+    length_factor: float      # s = r_sub / 0.55 mm
+
+    @property
+    def mass(self) -> float:
+        return self.density * 4.0 / 3.0 * math.pi * self.r_sub**3
+
+    def as_dict(self) -> dict:
+        d = asdict(self)
+        d["mass"] = self.mass
+        return d
+
+
+def material(scale: str = "reduced", sub_per_radius: float | None = None, kt_ratio: float = 2.0 / 7.0) -> Material:
+    """Table 1 at the paper's scale or rescaled to coarser sub-particles (see module doc)."""
+    if scale not in ("paper", "reduced"):
+        raise SceneError("scale", f"must be 'paper' or 'reduced', got {scale!r}")
+    if scale == "paper":
+        spr = PAPER_R_AGG / PAPER_R_SUB
+        if sub_per_radius is not None and abs(float(sub_per_radius) - spr) > 1e-9:
+            raise SceneError("sub_per_radius", f"is fixed at {spr:g} for scale=paper; use scale=reduced to change it")
+    else:
+        spr = 5.0 if sub_per_radius is None else float(sub_per_radius)
+        if not (2.0 <= spr <= 10.0):
+            raise SceneError("sub_per_radius", f"must be in [2, 10] (agglomerate radius / r_i), got {spr:g}")
+    if not (0.0 < kt_ratio <= 1.0):
+        raise SceneError("kt_ratio", f"must be in (0, 1] (K_T / K_N), got {kt_ratio:g}")
+    r_sub = PAPER_R_AGG / spr
+    s = r_sub / PAPER_R_SUB
+    kn = PAPER_KN * s
+    return Material(scale=scale, sub_per_radius=spr, r_sub=r_sub, density=PAPER_DENSITY,
+                    kn=kn, kt=kt_ratio * kn, rnb=PAPER_RNB * s**2, rtb=PAPER_RTB * s**2,
+                    mu=PAPER_MU, length_factor=s)
+
+
+def gamman_for_restitution(e: float, kn: float, mass: float) -> float:
+    """Mass-scaled damping gamman (1/s) giving restitution e for two equal spheres."""
+    if not (0.0 < e <= 1.0):
+        raise SceneError("restitution", f"must be in (0, 1], got {e:g}")
+    if e == 1.0:
+        return 0.0
+    le = math.log(e)
+    zeta = -le / math.sqrt(math.pi**2 + le**2)
+    m_eff = mass / 2.0
+    return 2.0 * zeta * math.sqrt(kn / m_eff)
+
+
+def damping_ratio(e: float) -> float:
+    le = math.log(e)
+    return -le / math.sqrt(math.pi**2 + le**2)
+
+
+# ---------------------------------------------------------------- time step
+def k_max(mat: Material, factor: float) -> float:
+    return factor * max(mat.kn, 2.5 * mat.kt)
+
+
+def dt_scale(mat: Material, factor: float) -> float:
+    """sqrt(m_min / k_max) at temperature factor ``factor`` (s)."""
+    return math.sqrt(mat.mass / k_max(mat, factor))
+
+
+DAMPING_STABILITY = 2.6   # dt limit = dt_crit exp(-2.6 zeta), measured (see module doc)
+
+
+def dt_limit(mat: Material, factor: float, zeta: float = 0.0) -> float:
+    """Stability limit (s): the model's dt_crit, lowered for the contact damping ratio zeta.
+
+    Measured here (a free bonded 63-sub-particle agglomerate, 40,000 steps, gap 0.001):
+    without damping it stays whole at 0.29 sqrt(m/k); with restitution 0.5 (zeta 0.215)
+    bonds break from 0.19 (0.18 holds), with 0.3 (zeta 0.34) from 0.14 (0.12 holds).
+    dt_crit exp(-2.6 zeta) stays below those: 0.172 and 0.124 sqrt(m/k)."""
+    return dt_crit_coeff() * dt_scale(mat, factor) * math.exp(-DAMPING_STABILITY * zeta)
+
+
+def choose_timestep(mat: Material, factor: float, dt_factor: float = 0.1,
+                    timestep: float | None = None, what: str = "timestep", zeta: float = 0.0) -> float:
+    """The deck's time step: dt_factor sqrt(m/k), or a user value checked against the limit."""
+    limit = dt_limit(mat, factor, zeta)
+    if timestep is not None:
+        dt = float(timestep)
+        if not (dt > 0.0):
+            raise SceneError(what, f"must be > 0 s, got {timestep!r}")
+        if dt > limit:
+            raise SceneError(
+                what,
+                f"{dt:g} s exceeds the stability limit {limit:.4g} s = {dt_crit_coeff():g} sqrt(m_min/k_max) "
+                f"exp(-{DAMPING_STABILITY:g} zeta) (m_min {mat.mass:.4g} kg, k_max {k_max(mat, factor):.4g} N/m at "
+                f"temperature factor {factor:g}, damping ratio {zeta:.3g}); use {what} <= {limit:.4g} s "
+                f"(default {0.1 * dt_scale(mat, factor):.4g} s)")
+        return dt
+    top = dt_crit_coeff() * math.exp(-DAMPING_STABILITY * zeta)
+    if not (0.0 < dt_factor <= top):
+        raise SceneError("dt_factor", f"must be in (0, {top:.3g}] (dt / sqrt(m_min/k_max); the stability limit at "
+                                      f"damping ratio {zeta:.3g}), got {dt_factor:g}")
+    return dt_factor * dt_scale(mat, factor)
+
+
+def sub_particles_for(volume: float, r_sub: float, packing_fraction: float) -> int:
+    """Number of sub-particles of radius r_sub filling ``volume`` at ``packing_fraction``."""
+    check_packing_fraction(packing_fraction)
+    return max(2, int(round(packing_fraction * volume / (4.0 / 3.0 * math.pi * r_sub**3))))
+
+
+def check_packing_fraction(phi: float, name: str = "packing_fraction") -> None:
+    if not (0.0 < phi <= 0.74):
+        raise SceneError(name, f"must be in (0, 0.74] (0.74 is the densest sphere packing), got {phi:g}")

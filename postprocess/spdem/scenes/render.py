@@ -1,0 +1,130 @@
+"""Render a scene into a run directory: the deck, its input files and manifest.json.
+
+    run directory/
+      in.<scene>        the LIGGGHTS deck (run it from inside the directory)
+      <inputs>          sphere files, plate meshes (STL), the bed restart, as the deck needs
+      manifest.json     scene, parameters, derived context, git commit, LIGGGHTS version
+
+``render(scene, values, rundir)`` is used by the command line, the sweeps, the demo and
+the tests; ``render_text`` gives the deck text only.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import shutil
+import subprocess
+import time
+from functools import lru_cache
+from pathlib import Path
+from typing import Any
+
+import jinja2
+
+from . import params as P
+from .errors import SceneError
+from .scenes import TEMPLATE_DIR, g, get_scene
+
+LIGGGHTS = P.ROOT / "build" / "bin" / "liggghts"
+
+
+def environment(template_dir: Path = TEMPLATE_DIR) -> jinja2.Environment:
+    if not (template_dir / "common.j2").is_file():
+        raise SceneError("templates", f"{template_dir}/common.j2 does not exist (set SPDEM_TEMPLATES to the templates/ folder)")
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(template_dir)), undefined=jinja2.StrictUndefined,
+                             keep_trailing_newline=True, trim_blocks=False, lstrip_blocks=False)
+    env.filters["g"] = g
+    return env
+
+
+def render_text(scene: str, values: dict[str, Any] | None = None, rundir: Path | None = None) -> tuple[str, dict]:
+    sc = get_scene(scene)
+    v = sc.resolve(dict(values or {}))
+    ctx = sc.context(v, rundir)
+    text = environment().get_template(sc.template).render(ctx=ctx)
+    text = "\n".join(line.rstrip() for line in text.splitlines()) + "\n"
+    while "\n\n\n" in text:
+        text = text.replace("\n\n\n", "\n\n")
+    return text, ctx
+
+
+@lru_cache(maxsize=1)
+def liggghts_version(binary: str = str(LIGGGHTS)) -> str:
+    """The banner line of ``liggghts -h`` (e.g. 'LIGGGHTS (Version LIGGGHTS-PUBLIC 3.8.0, ...)')."""
+    try:
+        out = subprocess.run([binary, "-h"], capture_output=True, text=True, timeout=30).stdout
+    except (OSError, subprocess.SubprocessError):
+        return "unknown (liggghts binary not found)"
+    for line in out.splitlines():
+        if line.startswith("LIGGGHTS"):
+            return line.strip()
+    return "unknown"
+
+
+def git_commit(root: Path = P.ROOT) -> str:
+    try:
+        out = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True, text=True, timeout=10)
+        commit = out.stdout.strip() or "unknown"
+        dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, timeout=10).stdout.strip()
+        return commit + ("+dirty" if dirty else "")
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+def _jsonable(x: Any) -> Any:
+    if dataclasses.is_dataclass(x):
+        return _jsonable(x.as_dict() if hasattr(x, "as_dict") else dataclasses.asdict(x))
+    if isinstance(x, dict):
+        return {str(k): _jsonable(v) for k, v in x.items() if not callable(v)}
+    if isinstance(x, (list, tuple)):
+        return [_jsonable(v) for v in x]
+    if isinstance(x, Path):
+        x = str(x)
+    if isinstance(x, str):
+        root = str(P.ROOT) + "/"
+        return x[len(root):] if x.startswith(root) else x
+    if isinstance(x, (int, float, bool)) or x is None:
+        return x
+    return str(x)
+
+
+def deck_name(scene: str) -> str:
+    return f"in.{scene}"
+
+
+def render(scene: str, values: dict[str, Any] | None, rundir: str | Path, *, manifest_extra: dict | None = None,
+           reproducible: bool = False) -> Path:
+    """Write the deck, inputs and manifest into ``rundir``; return the deck path.
+
+    ``reproducible``: leave the time, commit and LIGGGHTS version out of the manifest
+    (the decks/ folder is compared against fresh renders by a test)."""
+    rundir = Path(rundir)
+    rundir.mkdir(parents=True, exist_ok=True)
+    text, ctx = render_text(scene, values, rundir)
+    for name, src in ctx.get("inputs", {}).items():
+        dst = rundir / name
+        if callable(src):
+            src(dst)
+        else:
+            src = Path(src)
+            if src.resolve() != dst.resolve():
+                shutil.copyfile(src, dst)
+    deck = rundir / deck_name(scene)
+    deck.write_text(text)
+    manifest = {
+        "scene": scene,
+        "deck": deck.name,
+        "parameters": _jsonable(ctx["values"]),
+        "context": _jsonable({k: v for k, v in ctx.items() if k not in ("values", "shown_params", "inputs")}),
+        "inputs": sorted(ctx.get("inputs", {})),
+        "effects": _jsonable(ctx["effects"]),
+    }
+    if not reproducible:
+        manifest.update(rendered=time.strftime("%Y-%m-%dT%H:%M:%S%z"), git_commit=git_commit(),
+                        liggghts=liggghts_version())
+    if manifest_extra:
+        manifest.update(_jsonable(manifest_extra))
+    (rundir / "manifest.json").write_text(json.dumps(manifest, indent=1, sort_keys=False) + "\n")
+    return deck

@@ -1,0 +1,64 @@
+"""Render the default decks into decks/ (``make decks``; kept in sync by tests/scenes).
+
+    decks/<scene>/in.<scene> + inputs + manifest.json        reduced scale (the default)
+    decks/paper/<scene>/in.<scene> + inputs + manifest.json  the paper's scale
+
+Run a deck from inside its folder, e.g. ``cd decks/tensile && ../../build/bin/liggghts
+-in in.tensile``. bed_compression reads ``../bed_generation/bed.restart``: run
+bed_generation first (in its own folder). The paper-scale bed deck inserts its
+agglomerates with LIGGGHTS (placement=insert); the reduced one reads the deposited copies
+(bed_atoms.data).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from .params import ROOT
+from .render import render
+from .scenes import SCENES
+
+DECKS = ROOT / "decks"
+ORDER = ("agglomerate", "tensile", "compression", "bed_generation", "bed_compression")
+
+
+def default_values(scale: str) -> dict[str, dict]:
+    """Parameter values of the default decks for a scale. The paper-scale bed uses
+    LIGGGHTS' own insertion (placement=insert), which needs no 68,000-atom data file."""
+    base = {"scale": scale}
+    vals = {name: dict(base) for name in ORDER}
+    if scale == "paper":
+        vals["bed_generation"]["placement"] = "insert"
+    return vals
+
+
+def render_all(root: Path = DECKS, scales: tuple[str, ...] = ("reduced", "paper")) -> list[Path]:
+    decks = []
+    for scale in scales:
+        top = root if scale == "reduced" else root / scale
+        values = default_values(scale)
+        for name in ORDER:
+            v = dict(values[name])
+            d = top / name
+            if name == "bed_compression":
+                v["bed"] = str(top / "bed_generation")
+            decks.append(render(name, v, d, reproducible=True))
+    return decks
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m spdem.scenes.render_defaults", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--out", default=str(DECKS), help="decks folder (default: the repository's decks/)")
+    args = ap.parse_args(argv)
+    for d in render_all(Path(args.out)):
+        print(d)
+    return 0
+
+
+assert set(ORDER) == set(SCENES)
+
+if __name__ == "__main__":
+    sys.exit(main())

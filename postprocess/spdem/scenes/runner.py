@@ -1,0 +1,246 @@
+"""Run rendered run directories with LIGGGHTS: one at a time or a sweep of many.
+
+A run directory (see ``render.py``) is run from inside itself::
+
+    [mpirun -np N --oversubscribe [--allow-run-as-root]] build/bin/liggghts -in in.<scene> -log log.liggghts
+
+State files written here:
+
+- ``done.json``: the run finished (exit code 0); a sweep skips such runs.
+- ``failed.json``: the last attempt failed (exit code, tail of the output); retried next time.
+- ``run.out``: screen output of the last attempt; ``log.liggghts`` the LIGGGHTS log. A
+  resumed attempt logs to ``log.resume<k>.liggghts`` and is then appended to ``log.liggghts``.
+
+Resume: decks that write periodic restart files (``restart N restart.a restart.b``) accept
+``-var resume 1 -var restart_file F``; an interrupted run is restarted from the newer
+readable one of the two. Decks without restart files are run again from the start.
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor, as_completed
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Iterable
+
+from . import params as P
+from .errors import SceneError
+
+LIGGGHTS = Path(os.environ.get("SPDEM_LIGGGHTS", P.ROOT / "build" / "bin" / "liggghts"))
+
+
+def mpi_prefix(nprocs: int) -> list[str]:
+    if nprocs <= 1:
+        return []
+    extra = ["--allow-run-as-root"] if hasattr(os, "geteuid") and os.geteuid() == 0 else []
+    return ["mpirun", "-np", str(nprocs), "--oversubscribe", *extra]
+
+
+def manifest(rundir: Path) -> dict:
+    p = Path(rundir) / "manifest.json"
+    if not p.is_file():
+        raise SceneError("rundir", f"{p} does not exist: render the scene into {rundir} first")
+    return json.loads(p.read_text())
+
+
+def is_done(rundir: Path) -> bool:
+    p = Path(rundir) / "done.json"
+    if not p.is_file():
+        return False
+    try:
+        return json.loads(p.read_text()).get("rc") == 0
+    except (OSError, ValueError):
+        return False
+
+
+def restart_file(rundir: Path) -> Path | None:
+    """The newer non-empty one of restart.a / restart.b, or None."""
+    files = [p for p in (Path(rundir) / "restart.a", Path(rundir) / "restart.b") if p.is_file() and p.stat().st_size > 0]
+    if not files:
+        return None
+    return max(files, key=lambda p: p.stat().st_mtime)
+
+
+def deck_supports_resume(deck: Path) -> bool:
+    return "variable        resume index 0" in deck.read_text()
+
+
+def loop_time(text: str) -> float:
+    """Sum of the 'Loop time of X on N procs' of a LIGGGHTS output."""
+    return sum(float(m.group(1)) for m in re.finditer(r"Loop time of ([0-9.eE+-]+) on", text))
+
+
+@dataclass
+class RunResult:
+    rundir: Path
+    rc: int
+    wall: float
+    skipped: bool = False
+    resumed: bool = False
+    message: str = ""
+    loop_time: float = 0.0
+    extra: dict = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        return self.rc == 0
+
+
+def run_dir(rundir: str | Path, nprocs: int = 1, timeout: float | None = None, force: bool = False,
+            resume: bool = True, binary: Path = LIGGGHTS) -> RunResult:
+    """Run (or resume) one rendered run directory; never raises for a failing run."""
+    rundir = Path(rundir)
+    man = manifest(rundir)
+    deck = rundir / man["deck"]
+    if not deck.is_file():
+        raise SceneError("rundir", f"{deck} does not exist")
+    if not force and is_done(rundir):
+        return RunResult(rundir, 0, 0.0, skipped=True, message="finished before: skipped")
+    if not Path(binary).is_file():
+        raise SceneError("liggghts", f"{binary} does not exist: build it with 'make liggghts'")
+    (rundir / "done.json").unlink(missing_ok=True)
+    if force:   # run again from the start: old restart files must not be resumed
+        for f in ("restart.a", "restart.b"):
+            (rundir / f).unlink(missing_ok=True)
+    cmd = [*mpi_prefix(nprocs), str(binary), "-in", deck.name]
+    rs = restart_file(rundir) if (resume and deck_supports_resume(deck)) else None
+    resumed = rs is not None and (rundir / "log.liggghts").is_file()
+    if resumed:
+        k = 1 + len(list(rundir.glob("log.resume*.liggghts")))
+        log = f"log.resume{k}.liggghts"
+        cmd += ["-var", "resume", "1", "-var", "restart_file", rs.name, "-log", log]
+    else:
+        log = "log.liggghts"
+        cmd += ["-log", log]
+    env = dict(os.environ, OMPI_MCA_rmaps_base_oversubscribe="1")
+    t0 = time.time()
+    try:
+        with open(rundir / "run.out", "w") as out:
+            proc = subprocess.run(cmd, cwd=rundir, stdout=out, stderr=subprocess.STDOUT, timeout=timeout, env=env)
+        rc = proc.returncode
+        msg = ""
+    except subprocess.TimeoutExpired:
+        rc, msg = -9, f"timeout after {timeout:g} s (restart files, if any, let it resume)"
+    wall = time.time() - t0
+    text = (rundir / "run.out").read_text(errors="replace") if (rundir / "run.out").is_file() else ""
+    if resumed and (rundir / log).is_file():
+        with open(rundir / "log.liggghts", "a") as fh:
+            fh.write((rundir / log).read_text(errors="replace"))
+    if rc == 0 and re.search(r"^ERROR", text, re.M):
+        rc = 1
+    if rc != 0 and not msg:
+        err = [line for line in text.splitlines() if "ERROR" in line]
+        msg = err[-1].strip() if err else "\n".join(text.splitlines()[-5:])
+    info = dict(rc=rc, wall_time=round(wall, 2), loop_time=round(loop_time(text), 2), nprocs=nprocs,
+                resumed=resumed, command=" ".join(cmd), finished=time.strftime("%Y-%m-%dT%H:%M:%S"))
+    if rc == 0:
+        (rundir / "failed.json").unlink(missing_ok=True)
+        (rundir / "done.json").write_text(json.dumps(info, indent=1) + "\n")
+    else:
+        info["message"] = msg
+        (rundir / "failed.json").write_text(json.dumps(info, indent=1) + "\n")
+    return RunResult(rundir, rc, wall, resumed=resumed, message=msg, loop_time=info["loop_time"])
+
+
+# ----------------------------------------------------------------------------- sweeps
+def case_name(point: dict[str, Any]) -> str:
+    def fmt(v: Any) -> str:
+        return f"{v:g}" if isinstance(v, float) else str(v)
+    return "_".join(f"{k}{fmt(v)}" for k, v in point.items()) or "base"
+
+
+def grid(vary: dict[str, list[Any]]) -> list[dict[str, Any]]:
+    keys = list(vary)
+    return [dict(zip(keys, combo)) for combo in itertools.product(*(vary[k] for k in keys))]
+
+
+def render_sweep(scene: str, base: dict[str, Any], vary: dict[str, list[Any]], out: Path) -> list[Path]:
+    """One run directory per combination of the varied parameters (rendered again only if
+    the parameters changed and the run has not finished)."""
+    from .render import render
+
+    out = Path(out)
+    dirs = []
+    points = grid(vary)
+    if not points:
+        raise SceneError("vary", "no combinations to run")
+    # check every combination before writing anything
+    from .scenes import get_scene
+    sc = get_scene(scene)
+    for pt in points:
+        sc.resolve({**base, **pt})
+    for pt in points:
+        d = out / case_name(pt)
+        values = {**base, **pt}
+        man = d / "manifest.json"
+        if man.is_file() and is_done(d):
+            dirs.append(d)
+            continue
+        if man.is_file() and restart_file(d) is not None:
+            old = json.loads(man.read_text()).get("requested", {})
+            if old == {k: str(v) for k, v in values.items()}:
+                dirs.append(d)       # interrupted: keep it as it is, it resumes
+                continue
+        render(scene, values, d, manifest_extra={"requested": {k: str(v) for k, v in values.items()}, "sweep_point": pt})
+        dirs.append(d)
+    return dirs
+
+
+def run_many(dirs: Iterable[Path], nprocs: int = 1, jobs: int = 1, timeout: float | None = None,
+             progress: bool = True, desc: str = "runs") -> list[RunResult]:
+    """Run directories ``jobs`` at a time (each with ``nprocs`` MPI ranks); failures are
+    collected, not raised. A tqdm bar shows the progress."""
+    dirs = list(dirs)
+    if nprocs * jobs > 2 and os.environ.get("SPDEM_ALLOW_OVERSUBSCRIBE") != "1":
+        print(f"spdem.scenes: note: {jobs} jobs x {nprocs} ranks on a {os.cpu_count()}-core machine", file=sys.stderr)
+    try:
+        from tqdm import tqdm
+    except ImportError:  # pragma: no cover
+        tqdm = None
+    bar = tqdm(total=len(dirs), desc=desc, unit="run", disable=not progress, file=sys.stderr) if tqdm else None
+    results: list[RunResult] = []
+    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        futs = {pool.submit(run_dir, d, nprocs, timeout): d for d in dirs}
+        for f in as_completed(futs):
+            d = futs[f]
+            try:
+                r = f.result()
+            except Exception as exc:  # noqa: BLE001 - report and go on
+                r = RunResult(d, 1, 0.0, message=f"{type(exc).__name__}: {exc}")
+            results.append(r)
+            if bar:
+                state = "skipped" if r.skipped else ("ok" if r.ok else "FAILED")
+                bar.set_postfix_str(f"{d.name}: {state}")
+                bar.update(1)
+    if bar:
+        bar.close()
+    order = {d: i for i, d in enumerate(dirs)}
+    results.sort(key=lambda r: order.get(r.rundir, 0))
+    return results
+
+
+def summary(results: list[RunResult]) -> str:
+    lines = []
+    for r in results:
+        state = "skipped (done)" if r.skipped else ("ok" if r.ok else f"FAILED rc={r.rc}")
+        extra = f" resumed" if r.resumed else ""
+        lines.append(f"  {r.rundir}: {state}{extra}  wall {r.wall:.1f} s" + (f"  -- {r.message}" if (r.message and not r.ok) else ""))
+    nfail = sum(1 for r in results if not r.ok)
+    lines.append(f"  {len(results)} runs, {nfail} failed")
+    return "\n".join(lines)
+
+
+def copy_output(src: Path, dst: Path, names: Iterable[str]) -> None:
+    dst.mkdir(parents=True, exist_ok=True)
+    for pattern in names:
+        for f in Path(src).glob(pattern):
+            if f.is_file():
+                shutil.copy2(f, dst / f.name)

@@ -1,0 +1,666 @@
+"""The five scenes: their parameters, the effects each one needs, and the deck context.
+
+A scene turns a flat dict of parameter values into the context a jinja2 template prints
+(``context()``) and the input files the deck needs (``inputs()``). Every scene lists the
+effects it switches on (``ctx['effects']``): the rendered deck holds exactly those and the
+header of the deck names them.
+
+Scenes:
+
+- ``agglomerate``: a sphere (or the tensile cylinder) of sub-particles packed by a body
+  force towards its centre (axis), bonded, written as a sphere file.
+- ``tensile``: the cylinder template pulled apart at its end layers.
+- ``compression``: the sphere template squeezed between two plates (moving meshes).
+- ``bed_generation``: copies of the agglomerate template inserted in the cylinder and
+  settled under gravity until at rest; a restart file of the bed.
+- ``bed_compression``: the bed softened to a temperature's set (ramp), loaded by a
+  servo-controlled plate (or, at load 0, left under its own weight) until the porosity
+  stops changing.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from collections import OrderedDict
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+from . import params as P
+from .errors import SceneError
+from .spheres import read_spheres
+
+ROOT = P.ROOT
+TEMPLATE_DIR = Path(os.environ.get("SPDEM_TEMPLATES", ROOT / "templates"))
+LIBRARY = TEMPLATE_DIR / "agglomerates"
+
+
+# ----------------------------------------------------------------------------- parameters
+@dataclass(frozen=True)
+class Param:
+    default: Any
+    help: str
+    kind: str = "float"         # float | int | bool | str | choice | path | floats
+    choices: tuple = ()
+    minimum: float | None = None    # inclusive
+    positive: bool = False          # > 0
+    nonneg: bool = False            # >= 0
+    unit: str = ""
+
+    def parse(self, name: str, value: Any) -> Any:
+        if value is None:
+            return None
+        k = self.kind
+        try:
+            if k == "float":
+                v = float(value)
+                if not math.isfinite(v):
+                    raise ValueError
+            elif k == "int":
+                v = int(float(value))
+                if float(value) != v:
+                    raise ValueError
+            elif k == "bool":
+                if isinstance(value, bool):
+                    v = value
+                elif str(value).lower() in ("1", "true", "yes", "on"):
+                    v = True
+                elif str(value).lower() in ("0", "false", "no", "off"):
+                    v = False
+                else:
+                    raise ValueError
+            elif k == "floats":
+                if isinstance(value, (list, tuple)):
+                    v = [float(x) for x in value]
+                else:
+                    v = [float(x) for x in str(value).replace(";", ",").split(",") if x.strip()]
+            elif k in ("str", "path", "choice"):
+                v = str(value)
+            else:  # pragma: no cover
+                raise AssertionError(k)
+        except (TypeError, ValueError):
+            raise SceneError(name, f"expected a {k} value, got {value!r}") from None
+        if k == "choice" and v not in self.choices:
+            raise SceneError(name, f"must be one of {', '.join(self.choices)}, got {v!r}")
+        nums = v if k == "floats" else ([v] if k in ("float", "int") else [])
+        for x in nums:
+            if self.positive and not x > 0:
+                raise SceneError(name, f"must be > 0{(' ' + self.unit) if self.unit else ''}, got {x:g}")
+            if self.nonneg and x < 0:
+                raise SceneError(name, f"must be >= 0{(' ' + self.unit) if self.unit else ''} (negative values are not allowed), got {x:g}")
+            if self.minimum is not None and x < self.minimum:
+                raise SceneError(name, f"must be >= {self.minimum:g}, got {x:g}")
+        return v
+
+
+COMMON: dict[str, Param] = {
+    "scale": Param("reduced", "paper: Table 1 sizes; reduced: coarser sub-particles, stiffness and strength rescaled", "choice", ("paper", "reduced")),
+    "sub_per_radius": Param(None, "reduced scale: agglomerate radius (5.5 mm) / sub-particle radius (default 5)", positive=True),
+    "temperature": Param(30.0, "temperature (C): Table 2 at 30/35/37/39 C, else the fit ln f = -0.52 (T - 31)", unit="C"),
+    "allow_extrapolation": Param(False, "allow temperatures outside [30, 39] C (fit extrapolated)", "bool"),
+    "restitution": Param(0.5, "normal restitution coefficient of a sub-particle pair (sets gamman)", positive=True),
+    "kt_ratio": Param(2.0 / 7.0, "K_T / K_N", positive=True),
+    "dt_factor": Param(0.1, "time step / sqrt(m_min/k_max) (the model refuses > 0.3)", positive=True),
+    "timestep": Param(None, "explicit time step (s), checked against the stability limit", positive=True, unit="s"),
+    "bond_gap": Param(None, "bonds form where distance <= (1 + bond_gap)(r_i + r_j) (default: from the template, else 0.001: touching within 0.1 % of r_i + r_j)", nonneg=True),
+    "rolling_factor": Param(0.25, "bond rolling stiffness K_N a^2 x this", nonneg=True),
+    "twisting_factor": Param(0.5, "bond twisting stiffness K_T a^2 x this", nonneg=True),
+    "seed": Param(1, "random seed index (insertion positions, orientations)", "int", nonneg=True),
+    "thermo_every": Param(None, "thermo / table output interval (steps; default: the scene's)", "int", positive=True),
+    "effects_all": Param(False, "the 'everything on' comparison deck: gravity, box walls, dumps and thermo every 100 steps", "bool"),
+}
+
+DEFAULT_GAP = {"paper": 0.001, "reduced": 0.001}
+
+
+def library_template(scale: str, shape: str, radius: float, spr: float | None = None) -> Path:
+    """Path of the shipped sphere file for a scale and shape (templates/agglomerates/)."""
+    tag = "paper" if scale == "paper" else f"reduced{(spr or 5.0):g}"
+    return LIBRARY / f"{shape}_{tag}_R{radius * 1e3:g}mm.txt"
+
+
+def next_prime(n: int) -> int:
+    def isprime(k: int) -> bool:
+        if k < 2:
+            return False
+        for d in range(2, int(k**0.5) + 1):
+            if k % d == 0:
+                return False
+        return True
+    while not isprime(n):
+        n += 1
+    return n
+
+
+def seeds(seed: int, n: int = 3) -> list[int]:
+    return [next_prime(10007 + 7919 * seed + 104729 * k) for k in range(n)]
+
+
+def g(x: float) -> str:
+    """Compact number format used in the decks."""
+    if isinstance(x, int):
+        return str(x)
+    return f"{x:.6g}"
+
+
+# ----------------------------------------------------------------------------- scenes
+class Scene:
+    name = ""
+    title = ""
+    template = ""
+    params: dict[str, Param] = {}
+    defaults_override: dict[str, Any] = {}
+
+    def all_params(self) -> dict[str, Param]:
+        d = dict(COMMON)
+        d.update(self.params)
+        for k, v in self.defaults_override.items():
+            p = d[k]
+            d[k] = Param(v, p.help, p.kind, p.choices, p.minimum, p.positive, p.nonneg, p.unit)
+        return d
+
+    def resolve(self, given: dict[str, Any]) -> dict[str, Any]:
+        """Defaults plus given values, each parsed and checked; unknown names refused."""
+        spec = self.all_params()
+        unknown = sorted(set(given) - set(spec))
+        if unknown:
+            raise SceneError(unknown[0], f"unknown parameter for scene '{self.name}' (known: {', '.join(sorted(spec))})")
+        out = {}
+        for k, p in spec.items():
+            out[k] = p.parse(k, given[k]) if k in given else p.default
+        return out
+
+    # common part of the context
+    def base(self, v: dict[str, Any]) -> dict[str, Any]:
+        mat = P.material(v["scale"], v["sub_per_radius"], v["kt_ratio"])
+        f, fsrc = P.temperature_factor(v["temperature"], v["allow_extrapolation"])
+        gamman = P.gamman_for_restitution(v["restitution"], mat.kn, mat.mass)
+        ctx: dict[str, Any] = dict(
+            scene=self.name, title=self.title, template=self.template, scale=v["scale"], mat=mat,
+            factor=f, factor_source=fsrc, temperature=v["temperature"],
+            restitution=v["restitution"], gamman=gamman, zeta=P.damping_ratio(v["restitution"]),
+            rolling_factor=v["rolling_factor"], twisting_factor=v["twisting_factor"],
+            seeds=seeds(v["seed"]), skin=0.2 * mat.r_sub, wall_factor=1.0,
+            extra=dict(gravity=False, walls=False), effects_all=v["effects_all"], processors="",
+            dt_crit=P.dt_limit(mat, f, P.damping_ratio(v["restitution"])),
+        )
+        ctx["dt"] = P.choose_timestep(mat, f, v["dt_factor"], v["timestep"], zeta=ctx["zeta"])
+        return ctx
+
+    def finish(self, ctx: dict[str, Any], v: dict[str, Any], default_thermo: int) -> dict[str, Any]:
+        ctx["thermo_every"] = v["thermo_every"] or default_thermo
+        if v["effects_all"]:
+            ctx["extra"] = dict(gravity=True, walls=True)
+            ctx["ntypes"] = 2
+            ctx["thermo_every"] = 100
+            ctx["dump_every"] = 100
+            ctx["effects"]["everything on"] = "comparison deck: + gravity, box walls, dump and thermo every 100 steps"
+        ctx.setdefault("dump_every", 0)
+        ctx.setdefault("restart_every", 0)
+        shown = OrderedDict()
+        shown["scale"] = f"{ctx['scale']} (r_i {g(ctx['mat'].r_sub)} m, {g(ctx['mat'].sub_per_radius)} per agglomerate radius 5.5 mm)"
+        shown["temperature"] = f"{g(v['temperature'])} C -> factor {g(ctx['factor'])} ({ctx['factor_source']})"
+        shown["time step"] = f"{g(ctx['dt'])} s (stability limit dt_crit {g(ctx['dt_crit'])} s at that factor)"
+        for k in sorted(v):
+            if k in ("scale", "temperature"):
+                continue
+            val = v[k]
+            if isinstance(val, str) and os.sep in val:
+                val = Path(val).name   # paths by name only: the deck must not depend on where it was rendered
+            shown[k] = ",".join(g(x) for x in val) if isinstance(val, list) else (g(val) if isinstance(val, float) else str(val))
+        ctx["shown_params"] = shown
+        ctx["values"] = v
+        return ctx
+
+    def context(self, v: dict[str, Any], rundir: Path | None) -> dict[str, Any]:  # pragma: no cover
+        raise NotImplementedError
+
+    def inputs(self, ctx: dict[str, Any]) -> dict[str, Callable[[Path], None] | Path]:
+        """Files the deck reads: name in the run directory -> source path or writer."""
+        return ctx.get("inputs", {})
+
+
+def _steps(t: float, dt: float) -> int:
+    return max(1, int(math.ceil(t / dt - 1e-9)))
+
+
+def _template_for(v: dict[str, Any], shape: str, radius: float, param: str = "template"):
+    path = v.get(param) or library_template(v["scale"], shape, radius, v["sub_per_radius"] if v["scale"] == "reduced" else None)
+    sf = read_spheres(Path(path), param)
+    mat = P.material(v["scale"], v["sub_per_radius"], v["kt_ratio"])
+    rs = float(sf.r.max())
+    if abs(rs - mat.r_sub) > 1e-6 * mat.r_sub or abs(float(sf.r.min()) - mat.r_sub) > 1e-6 * mat.r_sub:
+        raise SceneError(param, f"{path}: sub-particle radius {rs:g} m does not match the {v['scale']} scale "
+                                f"(r_i {mat.r_sub:g} m); pick the template of that scale")
+    if sf.header.get("shape") and sf.header["shape"] != shape:
+        raise SceneError(param, f"{path} is a {sf.header['shape']} template; this scene needs a {shape}")
+    return sf
+
+
+def _gap(v: dict[str, Any], sf=None) -> float:
+    if v["bond_gap"] is not None:
+        return float(v["bond_gap"])
+    if sf is not None and "bond_gap" in sf.header:
+        return float(sf.header["bond_gap"])
+    return DEFAULT_GAP[v["scale"]]
+
+
+# ----------------------------------------------------------------------------- agglomerate
+class Agglomerate(Scene):
+    name = "agglomerate"
+    title = "pack, bond and save an agglomerate template (sphere, or the tensile cylinder)"
+    template = "agglomerate.in.j2"
+    params = {
+        "shape": Param("sphere", "sphere (bed, compression) or cylinder (tensile specimen, axis x)", "choice", ("sphere", "cylinder")),
+        "radius": Param(5.5e-3, "sphere / cylinder radius (m)", positive=True, unit="m"),
+        "length": Param(0.077, "cylinder length (m)", positive=True, unit="m"),
+        "packing_fraction": Param(0.5, "sub-particle volume / shape volume (sets the number of sub-particles)", positive=True),
+        "insert_fraction": Param(0.15, "volume fraction of the loose insertion", positive=True),
+        "compaction_accel": Param(200.0, "body acceleration towards the centre/axis (m/s2)", positive=True),
+        "drag_time": Param(2e-3, "drag time constant m/gamma of fix viscous during packing (s)", positive=True),
+        "v_rest": Param(5e-3, "packing ends when the rms speed is below this (m/s)", positive=True),
+        "check_time": Param(1e-3, "interval of the rest check (s)", positive=True),
+        "max_time": Param(0.1, "longest packing time (s)", positive=True),
+        "relax_time": Param(2e-3, "run of the free bonded agglomerate after bonding (s)", nonneg=True),
+    }
+
+    def context(self, v, rundir=None):
+        ctx = self.base(v)
+        mat = ctx["mat"]
+        P.check_packing_fraction(v["packing_fraction"])
+        if not v["insert_fraction"] < min(0.3, v["packing_fraction"]):
+            raise SceneError("insert_fraction", f"must be below 0.3 and below packing_fraction, got {v['insert_fraction']:g}")
+        shape, R, L = v["shape"], v["radius"], v["length"]
+        if R < 2 * mat.r_sub:
+            raise SceneError("radius", f"{R:g} m is smaller than two sub-particle radii ({2 * mat.r_sub:g} m)")
+        vol = 4.0 / 3.0 * math.pi * R**3 if shape == "sphere" else math.pi * R**2 * L
+        n = P.sub_particles_for(vol, mat.r_sub, v["packing_fraction"])
+        ratio = v["packing_fraction"] / v["insert_fraction"]
+        rins = R * ratio ** (1.0 / 3.0) if shape == "sphere" else R * math.sqrt(ratio)
+        m = 3 * mat.r_sub
+        if shape == "sphere":
+            box = [-(rins + m), rins + m] * 3
+            box = [box[0], box[1], box[0], box[1], box[0], box[1]]
+            ntypes = 1
+        else:
+            if L < 4 * mat.r_sub:
+                raise SceneError("length", f"{L:g} m is shorter than four sub-particle radii")
+            box = [-m, L + m, -(rins + m), rins + m, -(rins + m), rins + m]
+            ntypes = 2
+        dt = ctx["dt"]
+        check = _steps(v["check_time"], dt)
+        ctx.update(
+            shape=shape, radius=R, length=L, N=n, packing_fraction=v["packing_fraction"],
+            insert_fraction=v["insert_fraction"], insert_radius=rins, box=box, ntypes=ntypes,
+            compaction_accel=v["compaction_accel"], drag_time=v["drag_time"],
+            drag_gamma=mat.mass / v["drag_time"], v_rest=v["v_rest"], check_steps=check,
+            max_checks=max(1, int(math.ceil(v["max_time"] / v["check_time"]))),
+            relax_steps=_steps(v["relax_time"], dt) if v["relax_time"] > 0 else 0,
+            bond_gap=_gap(v), template_out="agglomerate.txt",
+        )
+        ctx["effects"] = OrderedDict([
+            ("gravity", "none"),
+            ("packing", f"body force {g(v['compaction_accel'])} m/s2 towards the {'centre' if shape == 'sphere' else 'axis'} "
+                        f"+ drag (fix viscous, {g(v['drag_time'])} s), removed before bonding"),
+            ("walls", "two end planes (x = 0, L) while packing" if shape == "cylinder" else "none"),
+            ("bonds", f"formed once at the end of packing, gap {g(ctx['bond_gap'])}, stress-free rest lengths; "
+                      "bond rolling/twisting springs"),
+            ("damping", f"contact damping (restitution {g(v['restitution'])})"),
+            ("loading", "none"),
+            ("outputs", f"thermo every {check} steps (rms speed, bonds); sphere file, formed.dump, final.dump at the end; no dumps during the run"),
+            ("restart", "none (short run)"),
+        ])
+        return self.finish(ctx, v, check)
+
+
+# ----------------------------------------------------------------------------- tensile
+class Tensile(Scene):
+    name = "tensile"
+    title = "tensile test of the bonded cylinder (paper section 3.1)"
+    template = "tensile.in.j2"
+    params = {
+        "template": Param(None, "cylinder sphere file (default: templates/agglomerates/ for the scale)", "path"),
+        "pull_speed": Param(0.1, "speed of each end layer, outwards (m/s)", positive=True, unit="m/s"),
+        "end_layer": Param(2.0, "thickness of each end layer, in sub-particle radii", positive=True),
+        "strain_max": Param(0.12, "run until this engineering strain", positive=True),
+        "output_strain": Param(0.001, "table/thermo interval in strain", positive=True),
+        "dump_strains": Param([0.0, 0.02, 0.05, 0.10], "strains at which a frame is written (pictures, Figure 4); empty: none", "floats", nonneg=True),
+    }
+
+    def context(self, v, rundir=None):
+        ctx = self.base(v)
+        mat = ctx["mat"]
+        sf = _template_for(v, "cylinder", 5.5e-3)
+        ext = sf.extent()
+        L0 = float(ext[0, 1] - ext[0, 0])
+        R = float(sf.header.get("radius", max(abs(ext[1]).max(), abs(ext[2]).max())))
+        rmax = float(max(abs(ext[1]).max(), abs(ext[2]).max()))
+        dt = ctx["dt"]
+        vpull = v["pull_speed"]
+        t_end = v["strain_max"] * L0 / (2 * vpull)
+        nsteps = _steps(t_end, dt)
+        out_every = max(1, int(round(v["output_strain"] * L0 / (2 * vpull) / dt)))
+        dumps = sorted(set(s for s in v["dump_strains"] if s <= v["strain_max"] + 1e-12))
+        dump_steps = [int(round(s * L0 / (2 * vpull) / dt)) for s in dumps]
+        half = 0.5 * L0 * (1 + v["strain_max"]) + 4 * mat.r_sub
+        side = rmax + 4 * mat.r_sub
+        ctx.update(
+            spheres="specimen.txt", nspheres=sf.n, length0=L0, radius=R, area0=math.pi * R**2,
+            box=[-half, half, -side, side, -side, side], ntypes=1, bond_gap=_gap(v, sf),
+            pull_speed=vpull, end_layer=v["end_layer"] * mat.r_sub, nsteps=nsteps,
+            strain_max=v["strain_max"], out_every=out_every, dumps=list(zip(dumps, dump_steps)),
+            inputs={"specimen.txt": sf.path}, template_coordination=sf.header.get("coordination"),
+            template_path=str(sf.path),
+        )
+        ctx["effects"] = OrderedDict([
+            ("gravity", "none"),
+            ("bonds", f"formed at insertion (step 1) from the template, gap {g(ctx['bond_gap'])}; rolling/twisting springs"),
+            ("walls", "none"),
+            ("loading", f"end layers ({g(v['end_layer'])} r_i thick) moved apart at {g(vpull)} m/s each "
+                        "(fix setforce 0 + initial velocity, no rotation); interior starts on the same linear velocity profile"),
+            ("damping", f"contact damping (restitution {g(v['restitution'])})"),
+            ("outputs", f"table tensile.txt and thermo every {out_every} steps ({g(v['output_strain'])} strain): force on the ends, "
+                        "length, strain, stress, broken bonds; frames at strains " + (", ".join(g(s) for s in dumps) or "none")),
+            ("restart", "none (short run)"),
+        ])
+        ctx = self.finish(ctx, v, out_every)
+        if v["thermo_every"]:
+            ctx["out_every"] = v["thermo_every"]
+        return ctx
+
+
+# ----------------------------------------------------------------------------- compression
+def write_plate(path: Path, half: float, z: float = 0.0) -> Path:
+    """A square plate in the plane z (two triangles), ASCII STL, normal +z."""
+    a = half
+    tris = [((-a, -a, z), (a, -a, z), (a, a, z)), ((-a, -a, z), (a, a, z), (-a, a, z))]
+    lines = ["solid plate"]
+    for t in tris:
+        lines.append("  facet normal 0 0 1")
+        lines.append("    outer loop")
+        for p in t:
+            lines.append(f"      vertex {p[0]:.9e} {p[1]:.9e} {p[2]:.9e}")
+        lines.append("    endloop")
+        lines.append("  endfacet")
+    lines.append("endsolid plate")
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+class Compression(Scene):
+    name = "compression"
+    title = "uniaxial compression of the bonded sphere between two plates (paper section 3.2)"
+    template = "compression.in.j2"
+    params = {
+        "template": Param(None, "sphere file, radius 7.5 mm (default: templates/agglomerates/ for the scale)", "path"),
+        "plate_speed": Param(0.05, "speed of each plate, inwards (m/s)", positive=True, unit="m/s"),
+        "strain_max": Param(0.45, "run until this engineering strain (>= 0.4)", positive=True),
+        "output_strain": Param(0.002, "table/thermo interval in strain", positive=True),
+        "dump_strains": Param([0.0, 0.1, 0.2, 0.3, 0.4], "strains at which a frame is written (Figure 6); empty: none", "floats", nonneg=True),
+    }
+
+    def context(self, v, rundir=None):
+        ctx = self.base(v)
+        mat = ctx["mat"]
+        if v["strain_max"] >= 0.9:
+            raise SceneError("strain_max", f"must be below 0.9, got {v['strain_max']:g}")
+        sf = _template_for(v, "sphere", 7.5e-3)
+        ext = sf.extent()
+        H0 = float(ext[2, 1] - ext[2, 0])
+        R = float(sf.header.get("radius", 0.5 * H0))
+        rmax = float(abs(ext).max())
+        dt = ctx["dt"]
+        vp = v["plate_speed"]
+        gap0 = 0.01 * mat.r_sub
+        t_end = (v["strain_max"] * H0 + 2 * gap0) / (2 * vp)
+        nsteps = _steps(t_end, dt)
+        out_every = max(1, int(round(v["output_strain"] * H0 / (2 * vp) / dt)))
+        dumps = sorted(set(s for s in v["dump_strains"] if s <= v["strain_max"] + 1e-12))
+        dump_steps = [int(round((s * H0 + 2 * gap0) / (2 * vp) / dt)) for s in dumps]
+        half_plate = 3.0 * rmax
+        side = half_plate + 4 * mat.r_sub
+        zside = rmax + 4 * mat.r_sub
+        ctx.update(
+            spheres="agglomerate.txt", nspheres=sf.n, radius=R, area0=math.pi * R**2, height0=H0,
+            gap0=gap0, box=[-side, side, -side, side, -zside, zside], ntypes=2, bond_gap=_gap(v, sf),
+            plate_speed=vp, nsteps=nsteps, strain_max=v["strain_max"], out_every=out_every,
+            dumps=list(zip(dumps, dump_steps)), wall_factor=ctx["factor"],
+            inputs={"agglomerate.txt": sf.path, "plate.stl": lambda p, h=half_plate: write_plate(p, h)},
+            template_coordination=sf.header.get("coordination"), template_path=str(sf.path),
+        )
+        ctx["effects"] = OrderedDict([
+            ("gravity", "none"),
+            ("bonds", f"formed at insertion (step 1) from the template, gap {g(ctx['bond_gap'])}; rolling/twisting springs"),
+            ("walls", "two square plates (plate.stl, moved with fix move/mesh linear), force by fix mesh/surface/stress; "
+                      "plate contacts hooke/stiffness with the sub-particle stiffness and friction"),
+            ("loading", f"constant strain rate: each plate at {g(vp)} m/s"),
+            ("damping", f"contact damping (restitution {g(v['restitution'])})"),
+            ("outputs", f"table compression.txt and thermo every {out_every} steps: plate forces, gap, strain, stress, broken bonds; "
+                        "frames at strains " + (", ".join(g(s) for s in dumps) or "none")),
+            ("restart", "none (short run)"),
+        ])
+        ctx = self.finish(ctx, v, out_every)
+        if v["thermo_every"]:
+            ctx["out_every"] = v["thermo_every"]
+        return ctx
+
+
+# ----------------------------------------------------------------------------- bed
+def surface_cells(r_cyl: float, cell: float) -> list[tuple[float, float, float, float]]:
+    """Square columns (x0, x1, y0, y1) of side ``cell`` lying inside the cylinder."""
+    n = int(math.floor(2 * r_cyl / cell))
+    cells = []
+    for i in range(n):
+        for j in range(n):
+            x0, y0 = -0.5 * n * cell + i * cell, -0.5 * n * cell + j * cell
+            x1, y1 = x0 + cell, y0 + cell
+            if max(math.hypot(x, y) for x in (x0, x1) for y in (y0, y1)) <= r_cyl + 1e-12:
+                cells.append((x0, x1, y0, y1))
+    if not cells:
+        a = r_cyl / math.sqrt(2.0)
+        cells = [(-a, a, -a, a)]
+    return cells
+
+
+BED_RESTITUTION = 0.3   # more contact damping than the specimens' 0.5, to settle sooner
+
+
+class BedGeneration(Scene):
+    name = "bed_generation"
+    title = "packed bed: agglomerates inserted in the cylinder and settled under gravity (paper section 2.3)"
+    template = "bed_generation.in.j2"
+    params = {
+        "template": Param(None, "agglomerate sphere file, radius 5.5 mm (default: templates/agglomerates/ for the scale)", "path"),
+        "n_agg": Param(136, "number of agglomerates", "int", positive=True),
+        "placement": Param("deposit", "deposit: copies placed one at a time (lowest of random drops, then a frictionless "
+                                      "relaxation, spdem.scenes.packing) and settled; insert: LIGGGHTS insert/pack at random "
+                                      "in the whole cylinder, then a fall", "choice", ("deposit", "insert")),
+        "cyl_radius": Param(0.0255, "cylinder radius (m)", positive=True, unit="m"),
+        "cyl_height": Param(0.165, "height of the insertion cylinder (m)", positive=True, unit="m"),
+        "insert_velocity": Param(1.0, "initial downward speed of the inserted agglomerates (m/s; shortens the fall)", nonneg=True, unit="m/s"),
+        "gravity": Param(9.81, "gravity (m/s2)", positive=True),
+        "ke_ratio": Param(1e-3, "at rest: kinetic energy of the sub-particles below this fraction of the bed's potential energy M g H/2", positive=True),
+        "h_tol": Param(0.1, "at rest: and the bed height changed by less than this many r_i over one check", positive=True),
+        "drag_time": Param(0.02, "settling aid: time constant m/gamma of a drag (fix viscous) applied after the fall, removed before the final rest check (s); 0: none", nonneg=True, unit="s"),
+        "drag_start": Param(None, "settling aid: time the drag starts (s; default: the top agglomerates' fall time onto a bed of porosity 0.42)", nonneg=True, unit="s"),
+        "check_time": Param(0.005, "interval of the rest check and of the table (s)", positive=True, unit="s"),
+        "max_time": Param(1.0, "longest settling time before the final rest check (s)", positive=True, unit="s"),
+        "final_time": Param(0.02, "longest final rest check without drag (s)", positive=True, unit="s"),
+        "restart_time": Param(0.02, "periodic restart files every this (s) for resuming", nonneg=True, unit="s"),
+        "surface_cell": Param(None, "side of the square columns whose highest sub-particle tops define the bed surface (m; default 2 R_agg)", positive=True),
+    }
+    defaults_override = {"restitution": BED_RESTITUTION}
+
+    def context(self, v, rundir=None):
+        ctx = self.base(v)
+        mat = ctx["mat"]
+        sf = _template_for(v, "sphere", 5.5e-3)
+        r_agg = float(sf.header.get("radius", 5.5e-3))
+        rb = float(max(abs(sf.extent()).max(), 1e-9))
+        if v["cyl_radius"] < 1.5 * rb:
+            raise SceneError("cyl_radius", f"{v['cyl_radius']:g} m is too small for agglomerates of bounding radius {rb:g} m")
+        if v["cyl_height"] < 2.5 * rb:
+            raise SceneError("cyl_height", f"{v['cyl_height']:g} m is too small for agglomerates of bounding radius {rb:g} m")
+        dt = ctx["dt"]
+        check = _steps(v["check_time"], dt)
+        cell = v["surface_cell"] or 2 * r_agg
+        a_cyl = math.pi * v["cyl_radius"] ** 2
+        v_agg = v["n_agg"] * 4.0 / 3.0 * math.pi * r_agg**3
+        frac = v_agg / (a_cyl * v["cyl_height"])
+        if frac > 0.45:
+            raise SceneError("n_agg", f"{v['n_agg']} agglomerates fill {frac:.2f} of the insertion cylinder; at most 0.45 can be inserted without overlaps")
+        rc = v["cyl_radius"]
+        box = [-(rc + 4 * mat.r_sub), rc + 4 * mat.r_sub, -(rc + 4 * mat.r_sub), rc + 4 * mat.r_sub,
+               -4 * mat.r_sub, v["cyl_height"] + 2 * rb]
+        if v["drag_start"] is None:
+            h_est = v_agg / (a_cyl * (1.0 - 0.42))
+            drop = max(0.0, v["cyl_height"] - rb - h_est)
+            v0, gr = v["insert_velocity"], v["gravity"]
+            drag_start = (math.sqrt(v0 * v0 + 2 * gr * drop) - v0) / gr
+        else:
+            drag_start = v["drag_start"]
+        drag_gamma = mat.mass / v["drag_time"] if v["drag_time"] > 0 else 0.0
+        inputs = {"agglomerate.txt": sf.path}
+        if v["placement"] == "deposit":
+            from .packing import deposit_bed
+            from .spheres import support_radius
+            a = support_radius(sf.xyz, sf.r)
+            seed = ctx["seeds"][0]
+
+            def write_data(path, sf=sf, a=a, seed=seed, box=box):
+                from .packing import write_bed_data
+                copies = deposit_bed(sf.xyz, sf.r, v["n_agg"], rc, a, seed)
+                write_bed_data(path, copies, mat.r_sub, mat.density, box)
+            inputs["bed_atoms.data"] = write_data
+            if v["drag_start"] is None:
+                drag_start = 0.03   # deposited: the bulk has slumped into place by then
+        ctx.update(
+            spheres="agglomerate.txt", nspheres=sf.n, r_agg=r_agg, n_agg=v["n_agg"], cyl_radius=rc,
+            cyl_height=v["cyl_height"], a_cyl=a_cyl, v_agg=v_agg, insert_velocity=v["insert_velocity"],
+            gravity=v["gravity"], ke_ratio=v["ke_ratio"], h_tol=v["h_tol"] * mat.r_sub, check_steps=check,
+            max_checks=max(1, int(math.ceil(v["max_time"] / v["check_time"]))),
+            final_checks=max(2, int(math.ceil(v["final_time"] / v["check_time"]))),
+            restart_every=_steps(v["restart_time"], dt) if v["restart_time"] > 0 else 0,
+            cells=surface_cells(rc, cell), cell=cell, box=box, ntypes=2, bond_gap=_gap(v, sf),
+            drag_time=v["drag_time"], drag_gamma=drag_gamma, drag_start=drag_start, fall_steps=_steps(drag_start, dt),
+            inputs=inputs, template_coordination=sf.header.get("coordination"), placement=v["placement"],
+            processors="* * 1",
+            template_path=str(sf.path), template_n=sf.n,
+        )
+        ctx["effects"] = OrderedDict([
+            ("gravity", f"{g(v['gravity'])} m/s2 along -z"),
+            ("bonds", f"formed at insertion (step 1) inside each agglomerate, gap {g(ctx['bond_gap'])}; rolling/twisting springs"),
+            ("walls", "cylinder (primitive zcylinder) and bottom plane, hooke/stiffness with the sub-particle stiffness"),
+            ("loading", "none (no plate, no servo)"),
+            ("damping", f"contact damping (restitution {g(v['restitution'])})"),
+            ("settling aid", (f"drag (fix viscous, {g(v['drag_time'])} s) from {g(drag_start)} s until the kinetic energy is below "
+                              f"the rest threshold, then removed") if drag_gamma > 0 else "none"),
+            ("at rest", f"without drag: kinetic energy < {g(v['ke_ratio'])} M g H/2 and height change < {g(v['h_tol'])} r_i over {g(v['check_time'])} s "
+                        f"(settling at most {g(v['max_time'])} s, then at most {g(v['final_time'])} s of final check)"),
+            ("outputs", f"table bed.txt and thermo every {check} steps: rms speed, surface height, porosity (eq. 6), bonds; "
+                        "bed.dump and bed.restart at the end only"),
+            ("restart", f"restart.a/b every {ctx['restart_every']} steps (resume)" if ctx["restart_every"] else "none"),
+        ])
+        return self.finish(ctx, v, check)
+
+
+class BedCompression(Scene):
+    name = "bed_compression"
+    title = "packed bed softened to a temperature's set and loaded on its top surface (paper section 4)"
+    template = "bed_compression.in.j2"
+    params = {
+        "bed": Param(None, "bed_generation run directory (manifest.json; bed.restart once it ran)", "path"),
+        "load": Param(1.4, "pressure on the top surface (kPa); 0: no plate, the bed under its own weight", nonneg=True, unit="kPa"),
+        "ramp_time": Param(0.005, "time of the ramp from 30 C to the temperature (linear in T, log-linear in f) (s)", positive=True, unit="s"),
+        "vel_max": Param(0.1, "servo: largest plate speed (m/s)", positive=True, unit="m/s"),
+        "kp": Param(5.0, "servo: proportional gain (velocity vel_max at kp x relative force error 1)", positive=True),
+        "plate_gap": Param(2e-4, "plate starts this far above the highest sub-particle (m)", positive=True, unit="m"),
+        "steady_window": Param(0.02, "steady state: porosity range over this trailing time (s)", positive=True, unit="s"),
+        "steady_tol": Param(0.002, "steady state: porosity change tolerance over the window", positive=True),
+        "min_time": Param(0.02, "no steady state before this time after the load is applied (s)", nonneg=True, unit="s"),
+        "max_time": Param(0.4, "longest loaded time (s)", positive=True, unit="s"),
+        "restart_time": Param(0.02, "periodic restart files every this (s) for resuming", nonneg=True, unit="s"),
+        "dt_follows_factor": Param(True, "after the ramp the time step grows with the softened stiffness (1/sqrt f)", "bool"),
+        "dump_final": Param(True, "write the final frame (pictures, Figures 9-10)", "bool"),
+    }
+    defaults_override = {"temperature": 35.0, "restitution": BED_RESTITUTION}
+
+    def context(self, v, rundir=None):
+        ctx = self.base(v)
+        mat = ctx["mat"]
+        if v["bed"] is None:
+            raise SceneError("bed", "give the bed_generation run directory (bed=DIR)")
+        bed = Path(v["bed"])
+        man = bed / "manifest.json"
+        if not man.is_file():
+            raise SceneError("bed", f"{man} does not exist: render (and run) bed_generation into {bed} first")
+        bm = json.loads(man.read_text())
+        if bm.get("scene") != "bed_generation":
+            raise SceneError("bed", f"{man} is not a bed_generation run (scene {bm.get('scene')!r})")
+        bp = bm["parameters"]
+        for k in ("scale", "sub_per_radius", "kt_ratio"):
+            if bp.get(k) != v[k] and not (k == "sub_per_radius" and bp.get(k) is None and v[k] is None):
+                raise SceneError(k, f"{v[k]!r} differs from the bed's {bp.get(k)!r} ({man}); the bed fixes it")
+        bctx = bm["context"]
+        f_t = ctx["factor"]
+        z = ctx["zeta"]
+        dt1 = P.choose_timestep(mat, 1.0, v["dt_factor"], v["timestep"], zeta=z)
+        dt2 = P.choose_timestep(mat, f_t, v["dt_factor"], v["timestep"], zeta=z) if v["dt_follows_factor"] else dt1
+        ctx["dt"], ctx["dt2"] = dt1, dt2
+        ctx["dt_crit"] = P.dt_limit(mat, 1.0, z)
+        nramp = _steps(v["ramp_time"], dt1)
+        window = v["steady_window"]
+        check_time = window / 4.0
+        check = _steps(check_time, dt2)
+        restart_src = bed / "bed.restart"
+        if restart_src.is_file() and rundir is not None:
+            bed_restart, inputs = "bed.restart", {"bed.restart": restart_src}
+        else:
+            base = Path(rundir).resolve() if rundir is not None else Path.cwd()
+            bed_restart, inputs = os.path.relpath(restart_src.resolve(), base), {}
+        rc = bctx["cyl_radius"]
+        force = v["load"] * 1e3 * bctx["a_cyl"]
+        if v["load"] > 0:
+            inputs["plate.stl"] = lambda p, h=rc + 2 * mat.r_sub: write_plate(p, h)
+        ctx.update(
+            bed_dir=str(bed), bed_restart=bed_restart, r_agg=bctx["r_agg"], n_agg=bctx["n_agg"], cyl_radius=rc,
+            a_cyl=bctx["a_cyl"], v_agg=bctx["v_agg"], cells=bctx["cells"], box=bctx["box"], ntypes=2,
+            gravity=bctx["gravity"], bond_gap=bctx["bond_gap"], load=v["load"], force=force,
+            nramp=nramp, ln_factor=math.log(f_t), vel_max=v["vel_max"], kp=v["kp"], plate_gap=v["plate_gap"],
+            check_steps=check, window_checks=4, steady_tol=v["steady_tol"],
+            min_checks=int(math.ceil(v["min_time"] / (check * dt2))),
+            max_checks=max(1, int(math.ceil(v["max_time"] / (check * dt2)))),
+            restart_every=_steps(v["restart_time"], dt2) if v["restart_time"] > 0 else 0,
+            wall_factor=f_t, dump_final=v["dump_final"], inputs=inputs, skin=bctx["skin"], processors="* * 1",
+            t_ramp=nramp * dt1,
+        )
+        if v["vel_max"] >= ctx["skin"] / (2 * dt2):
+            raise SceneError("vel_max", f"{v['vel_max']:g} m/s must be below skin/(2 dt) = {ctx['skin'] / (2 * dt2):.3g} m/s (servo limit)")
+        ctx["effects"] = OrderedDict([
+            ("gravity", f"{g(bctx['gravity'])} m/s2 along -z"),
+            ("bonds", "from the bed's restart (no new bonds); rolling/twisting springs"),
+            ("temperature", f"factor ramped from 1 to {g(f_t)} over {nramp} steps ({g(v['ramp_time'])} s), ln f linear in time "
+                            f"(= linear in T), then held; time step {g(dt1)} s in the ramp, {g(dt2)} s after"),
+            ("walls", "cylinder and bottom (primitives); stiffness and friction at the target temperature's factor"),
+            ("loading", (f"plate (plate.stl) held at {g(force)} N = {g(v['load'])} kPa by fix mesh/surface/stress/servo "
+                         f"(vel_max {g(v['vel_max'])} m/s, kp {g(v['kp'])})") if v["load"] > 0 else "none (load 0: no plate, no servo)"),
+            ("damping", f"contact damping (restitution {g(v['restitution'])})"),
+            ("outputs", f"table bed_compression.txt and thermo every {check} steps after the ramp: bed height "
+                        f"({'plate' if v['load'] > 0 else 'mean of the columns highest tops'}), porosity (eq. 6), plate force, bonds; "
+                        + ("final frame final.dump" if v["dump_final"] else "no frames")),
+            ("steady state", f"porosity within {g(v['steady_tol'])} of every check over the last {g(window)} s, "
+                             f"not before {g(v['min_time'])} s of load, at most {g(v['max_time'])} s"),
+            ("restart", f"restart.a/b every {ctx['restart_every']} steps (resume)" if ctx["restart_every"] else "none"),
+        ])
+        return self.finish(ctx, v, check)
+
+
+SCENES: dict[str, Scene] = {s.name: s for s in (Agglomerate(), Tensile(), Compression(), BedGeneration(), BedCompression())}
+
+
+def get_scene(name: str) -> Scene:
+    if name not in SCENES:
+        raise SceneError("scene", f"unknown scene {name!r} (known: {', '.join(SCENES)})")
+    return SCENES[name]

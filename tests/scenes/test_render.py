@@ -1,0 +1,220 @@
+"""Rendering of the scene decks (no LIGGGHTS run): parameters, effects, errors, decks/ in sync."""
+from __future__ import annotations
+
+import json
+import math
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from spdem.scenes import SceneError, render, render_text
+from spdem.scenes import params as P
+from spdem.scenes.render_defaults import DECKS, ORDER, render_all
+from spdem.scenes.scenes import library_template
+
+ROOT = Path(__file__).resolve().parents[2]
+PY = sys.executable
+
+
+def commands(text: str) -> list[str]:
+    """Deck lines that are commands (comments and blank lines dropped)."""
+    return [ln.strip() for ln in text.splitlines() if ln.strip() and not ln.strip().startswith("#")]
+
+
+def has(text: str, pattern: str) -> bool:
+    return any(re.search(pattern, c) for c in commands(text))
+
+
+@pytest.fixture(scope="module")
+def bed_dir(tmp_path_factory) -> Path:
+    d = tmp_path_factory.mktemp("bedgen")
+    render("bed_generation", {}, d)
+    return d
+
+
+# ------------------------------------------------------------------ temperature, scales, dt
+def test_table2_exact_and_fit():
+    assert P.temperature_factor(30)[0] == 1.0
+    assert P.temperature_factor(35)[0] == 0.12
+    assert P.temperature_factor(37)[0] == 0.05
+    assert P.temperature_factor(39)[0] == 0.015
+    f36, src = P.temperature_factor(36)
+    assert f36 == pytest.approx(math.exp(-0.52 * 5.0)) and "fit" in src
+    assert P.temperature_factor(30.5)[0] == 1.0        # below the softening start: capped
+    with pytest.raises(SceneError, match="temperature"):
+        P.temperature_factor(40)
+    with pytest.raises(SceneError, match="temperature"):
+        P.temperature_factor(25)
+    assert P.temperature_factor(41, allow_extrapolation=True)[0] == pytest.approx(math.exp(-0.52 * 10))
+
+
+def test_scaling_rule_keeps_stiffness_and_strength():
+    paper = P.material("paper")
+    red = P.material("reduced")           # 5 sub-particles per agglomerate radius
+    assert paper.r_sub == pytest.approx(5.5e-4) and paper.kn == pytest.approx(8.0e4)
+    assert paper.rnb == pytest.approx(1.6) and paper.mu == pytest.approx(0.04)
+    s = red.r_sub / paper.r_sub
+    assert s == pytest.approx(2.0)
+    assert red.kn / red.r_sub == pytest.approx(paper.kn / paper.r_sub)          # K_N ~ r_i
+    assert red.rnb / red.r_sub**2 == pytest.approx(paper.rnb / paper.r_sub**2)  # R ~ r_i^2
+    assert red.mu == paper.mu and red.kt == pytest.approx(2 / 7 * red.kn)
+    with pytest.raises(SceneError, match="sub_per_radius"):
+        P.material("paper", 5)
+
+
+def test_damping_gives_the_restitution():
+    mat = P.material("reduced")
+    g = P.gamman_for_restitution(0.5, mat.kn, mat.mass)
+    meff = mat.mass / 2
+    zeta = g * meff / (2 * math.sqrt(mat.kn * meff))
+    e = math.exp(-math.pi * zeta / math.sqrt(1 - zeta**2))
+    assert e == pytest.approx(0.5, rel=1e-9)
+
+
+def test_timestep_rule_and_limit_message():
+    mat = P.material("paper")
+    dt = P.choose_timestep(mat, 1.0)
+    assert dt == pytest.approx(0.1 * math.sqrt(mat.mass / mat.kn))
+    assert P.choose_timestep(mat, 0.12) == pytest.approx(dt / math.sqrt(0.12))
+    assert P.dt_crit_coeff() == pytest.approx(float(re.search(
+        r"dt_crit_coeff\(\)\s*\{\s*return\s*([0-9.]+)", (ROOT / "plugin/normal_model_hooke_bond.h").read_text()).group(1)))
+    limit = P.dt_limit(mat, 1.0, P.damping_ratio(0.5))
+    with pytest.raises(SceneError) as err:
+        render_text("tensile", {"scale": "paper", "timestep": 2 * limit})
+    assert "timestep" in str(err.value) and f"{limit:.4g}" in str(err.value)
+    t, ctx = render_text("tensile", {"scale": "paper", "timestep": 0.9 * limit})
+    assert ctx["dt"] == pytest.approx(0.9 * limit)
+
+
+# ------------------------------------------------------------------ effects in the decks
+def test_tensile_deck_has_only_its_effects():
+    t, ctx = render_text("tensile", {})
+    assert not has(t, r"\bgravity\b")
+    assert not has(t, r"wall/gran") and not has(t, r"mesh/surface") and not has(t, r"servo")
+    assert not has(t, r"^dump\s"), "no periodic dumps in the lean tensile deck"
+    assert has(t, r"setforce 0\.0 0\.0 0\.0") and has(t, r"^fix\s+table all print")
+    assert len([c for c in commands(t) if c.startswith("write_dump")]) == len(ctx["dumps"]) == 4
+    assert not has(t, r"^restart\s")
+
+
+def test_compression_deck_has_plates_and_no_gravity():
+    t, _ = render_text("compression", {})
+    assert not has(t, r"\bgravity\b") and not has(t, r"servo")
+    assert has(t, r"mesh/surface/stress file plate.stl") and has(t, r"move/mesh mesh top linear 0 0 -")
+    assert not has(t, r"^dump\s")
+
+
+def test_bed_generation_deck(bed_dir):
+    t = (bed_dir / "in.bed_generation").read_text()
+    assert has(t, r"fix\s+grav all gravity 9.81")
+    assert not has(t, r"servo") and not has(t, r"mesh/surface")
+    assert has(t, r"^restart\s+\d+ restart.a restart.b") and has(t, r"write_restart\s+bed.restart")
+    assert not has(t, r"^dump\s")
+    # default placement: copies deposited by spdem.scenes.packing, one data file
+    assert has(t, r"^read_data\s+bed_atoms.data") and not has(t, r"insert/pack")
+    data = (bed_dir / "bed_atoms.data").read_text().splitlines()
+    assert data[2] == f"{136 * 63} atoms"
+    ins, _ = render_text("bed_generation", {"placement": "insert"})
+    assert has(ins, r"particletemplate/multiplespheres .* bonded yes") and has(ins, r"insert/pack .*particles_in_region 136")
+
+
+def test_deposited_copies_do_not_overlap(bed_dir):
+    import numpy as np
+    rows = [ln.split() for ln in (bed_dir / "bed_atoms.data").read_text().splitlines()[11:] if ln.strip()]
+    assert rows[0][0] == "1" and len(rows) == 136 * 63
+    xyz = np.array([[float(v) for v in r[4:7]] for r in rows])
+    r = 1.1e-3
+    assert np.all(np.hypot(xyz[:, 0], xyz[:, 1]) + r <= 0.0255) and np.all(xyz[:, 2] >= r)
+    agg = np.arange(len(xyz)) // 63
+    for k in range(0, 136, 17):       # a sample of the copies against all others
+        mine = xyz[agg == k]
+        other = xyz[agg != k]
+        d = np.linalg.norm(mine[:, None, :] - other[None, :, :], axis=2)
+        assert d.min() >= 2 * r, f"copy {k} overlaps another"
+
+
+def test_bed_compression_load_and_no_load(bed_dir, tmp_path):
+    loaded, ctx = render_text("bed_compression", {"bed": str(bed_dir), "load": 1.4}, tmp_path / "a")
+    unloaded, _ = render_text("bed_compression", {"bed": str(bed_dir), "load": 0}, tmp_path / "b")
+    assert has(loaded, r"mesh/surface/stress/servo") and has(loaded, r"target_val -%s" % re.escape(f"{1.4e3 * ctx['a_cyl']:.6g}"))
+    assert not has(unloaded, r"servo") and not has(unloaded, r"plate\.stl|mesh/surface")
+    for t in (loaded, unloaded):
+        assert has(t, r"\bgravity\b") and has(t, r"temperatureFactor v_Tfactor")
+        assert has(t, r"variable\s+Tfactor equal .*exp\(") and not has(t, r"^dump\s")
+    # time step: ramp at f = 1, load at the softened set
+    assert ctx["dt2"] == pytest.approx(ctx["dt"] / math.sqrt(0.12))
+
+
+def test_everything_on_adds_gravity_walls_dumps():
+    t, _ = render_text("tensile", {"effects_all": True})
+    assert has(t, r"\bgravity\b") and has(t, r"wall/gran .* xplane") and has(t, r"^dump\s+frames all custom 100 ")
+    assert has(t, r"^thermo\s+100$")
+
+
+# ------------------------------------------------------------------ bad input
+@pytest.mark.parametrize("scene,values,param", [
+    ("tensil", {}, "scene"),
+    ("tensile", {"pull_sped": 1}, "pull_sped"),
+    ("bed_compression", {"load": -1}, "load"),
+    ("agglomerate", {"packing_fraction": 0.8}, "packing_fraction"),
+    ("agglomerate", {"packing_fraction": 0}, "packing_fraction"),
+    ("agglomerate", {"packing_fraction": -0.1}, "packing_fraction"),
+    ("tensile", {"template": "/nonexistent/spheres.txt"}, "template"),
+    ("compression", {"temperature": 45}, "temperature"),
+    ("tensile", {"scale": "huge"}, "scale"),
+    ("tensile", {"pull_speed": "fast"}, "pull_speed"),
+    ("bed_generation", {"n_agg": 1000}, "n_agg"),
+])
+def test_bad_input_names_the_parameter(scene, values, param, bed_dir):
+    if scene == "bed_compression":
+        values = {**values, "bed": str(bed_dir)}
+    with pytest.raises(SceneError) as err:
+        render_text(scene, values)
+    assert err.value.param == param and f"'{param}'" in str(err.value)
+
+
+def test_cli_help_list_and_error_exit_code(tmp_path):
+    r = subprocess.run([PY, "-m", "spdem.scenes", "--help"], capture_output=True, text=True)
+    assert r.returncode == 0 and "render" in r.stdout and "sweep" in r.stdout and "list" in r.stdout
+    r = subprocess.run([PY, "-m", "spdem.scenes", "list"], capture_output=True, text=True)
+    assert r.returncode == 0 and all(s in r.stdout for s in ORDER)
+    r = subprocess.run([PY, "-m", "spdem.scenes", "render", "compression", "--out", str(tmp_path / "x"),
+                        "--set", "template=missing.txt"], capture_output=True, text=True)
+    assert r.returncode == 2 and "parameter 'template'" in r.stderr and "missing.txt" in r.stderr
+    r = subprocess.run([PY, "-m", "spdem.scenes", "sweep", "bed_compression", "--out", str(tmp_path / "s"),
+                        "--vary", "load=0.5,-2", "--dry-run"], capture_output=True, text=True)
+    assert r.returncode == 2 and "parameter 'load'" in r.stderr
+
+
+# ------------------------------------------------------------------ run directory, manifest, decks/
+def test_run_directory_holds_deck_inputs_manifest(tmp_path):
+    deck = render("compression", {}, tmp_path / "c")
+    d = deck.parent
+    assert (d / "plate.stl").read_text().count("facet normal") == 2
+    assert (d / "agglomerate.txt").is_file()
+    man = json.loads((d / "manifest.json").read_text())
+    assert man["scene"] == "compression" and man["parameters"]["scale"] == "reduced"
+    assert man["liggghts"].startswith("LIGGGHTS") and "3.8" in man["liggghts"]
+    assert re.match(r"^[0-9a-f]{40}", man["git_commit"]) or man["git_commit"] == "unknown"
+    assert "gravity" in man["effects"]
+
+
+def test_library_templates_exist_for_both_scales():
+    for scale in ("reduced", "paper"):
+        for shape, radius in (("sphere", 5.5e-3), ("sphere", 7.5e-3), ("cylinder", 5.5e-3)):
+            assert library_template(scale, shape, radius).is_file(), library_template(scale, shape, radius)
+
+
+def test_decks_folder_is_in_sync_with_templates(tmp_path):
+    fresh = tmp_path / "decks"
+    render_all(fresh)
+    stale = []
+    for f in sorted(fresh.rglob("*")):
+        if f.is_file() and f.name != "manifest.json":
+            ref = DECKS / f.relative_to(fresh)
+            if not ref.is_file() or ref.read_bytes() != f.read_bytes():
+                stale.append(str(f.relative_to(fresh)))
+    assert not stale, f"decks/ is out of date (run 'make decks'): {stale}"

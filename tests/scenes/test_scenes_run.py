@@ -1,0 +1,176 @@
+"""Small, fast versions of every scene run in LIGGGHTS, with physical assertions.
+
+Reduced scale (r_i = 1.1 mm); sizes cut down where a scene allows it (short cylinder,
+10-agglomerate bed in a narrow cylinder). Each test reads the deck's own output tables.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from lmp import read_table
+from spdem.scenes import render
+from spdem.scenes.pipeline import measure_agglomerate
+from spdem.scenes.runner import run_dir
+from spdem.scenes.spheres import read_spheres
+
+
+def run(d: Path, nprocs: int = 1, timeout: float = 600) -> str:
+    r = run_dir(d, nprocs=nprocs, timeout=timeout, force=True)
+    out = (d / "run.out").read_text()
+    assert r.ok, f"{d} failed: {r.message}\n" + "\n".join(out.splitlines()[-20:])
+    return out
+
+
+def words(out: str, key: str) -> dict[str, float]:
+    line = [ln for ln in out.splitlines() if ln.startswith(key)][-1].split()
+    res = {}
+    for i in range(1, len(line) - 1):
+        try:
+            res[line[i]] = float(line[i + 1])
+        except ValueError:
+            pass
+    return res
+
+
+# ------------------------------------------------------------------ agglomerate
+@pytest.fixture(scope="module")
+def agglomerate(liggghts, tmp_path_factory) -> Path:
+    d = tmp_path_factory.mktemp("agg")
+    render("agglomerate", {"radius": 5.5e-3}, d)
+    run(d)
+    return d
+
+
+def test_agglomerate_packing_and_coordination(agglomerate):
+    m = measure_agglomerate(agglomerate)
+    assert m["n"] == 63                                   # 0.5 (5.5/1.1)^3
+    assert 0.45 <= m["packing_fraction"] <= 0.56, m       # paper 0.5
+    assert m["core_packing_fraction"] > m["packing_fraction"]
+    assert 4.9 <= m["coordination"] <= 6.0, m             # paper 5.26-5.27
+    out = (agglomerate / "run.out").read_text()
+    printed = words(out, "AGGLOMERATE")
+    assert printed["coordination"] == pytest.approx(m["coordination"], rel=1e-9)
+    relaxed = words(out, "RELAXED")
+    assert relaxed["broken"] == 0 and relaxed["bonds"] == printed["bonds"]   # holds together, stress-free
+    sf = read_spheres(agglomerate / "agglomerate.txt")
+    assert sf.n == 63 and np.allclose(sf.xyz.mean(0), 0, atol=1e-9)
+    assert sf.header["bond_gap"] == pytest.approx(0.001)
+
+
+# ------------------------------------------------------------------ tensile
+@pytest.fixture(scope="module")
+def short_cylinder(liggghts, tmp_path_factory) -> Path:
+    d = tmp_path_factory.mktemp("cyl")
+    render("agglomerate", {"shape": "cylinder", "radius": 5.5e-3, "length": 0.022}, d)
+    run(d)
+    return d / "agglomerate.txt"
+
+
+def test_tensile_carries_load_then_fails(short_cylinder, tmp_path):
+    render("tensile", {"template": str(short_cylinder), "strain_max": 0.06, "dump_strains": ""}, tmp_path)
+    out = run(tmp_path)
+    t = read_table(tmp_path / "tensile.txt")
+    smax, imax = t["stress"].max(), int(np.argmax(t["stress"]))
+    assert smax > 1e5, "the bonded specimen carries a tensile stress"
+    assert 0.002 < t["strain"][imax] < 0.05
+    assert np.all(np.diff(t["strain"]) > 0) and t["strain"][-1] == pytest.approx(0.06, abs=0.002)
+    assert t["broken"][0] == 0 and t["broken"][-1] > 0 and np.all(np.diff(t["broken"]) >= 0)
+    assert abs(t["stress"][-10:]).max() < 0.3 * smax, "after the peak the specimen has failed"
+    assert words(out, "SPECIMEN")["atoms"] == words(out, "TENSILE_DONE").get("atoms", words(out, "SPECIMEN")["atoms"])
+
+
+# ------------------------------------------------------------------ compression
+def test_compression_plate_force_rises_to_40_percent(liggghts, tmp_path):
+    render("compression", {"plate_speed": 0.1, "strain_max": 0.42, "output_strain": 0.005, "dump_strains": "0,0.4"}, tmp_path)
+    out = run(tmp_path)
+    t = read_table(tmp_path / "compression.txt")
+    spec = words(out, "SPECIMEN")
+    assert spec["atoms"] == 158
+    assert t["strain"][-1] >= 0.4 and np.all(np.diff(t["gap"]) < 0)
+    assert t["force"][0] < 0.05 * t["force"].max(), "plates start just clear of the agglomerate"
+    loading = (t["strain"] > 0.05) & (t["strain"] < 0.1)
+    assert np.all(t["force_top"][loading] > 0) and np.all(t["force_bottom"][loading] > 0), "squeezed from both sides"
+    assert np.allclose(t["force_top"][loading], t["force_bottom"][loading], rtol=0.3), "quasi-static: equal plate forces"
+    assert t["stress"].max() > 1e5 and t["strain"][np.argmax(t["stress"])] > 0.05
+    assert np.all(np.diff(t["broken"][t["atoms"] == t["atoms"][0]]) >= 0)
+    assert sorted(p.name for p in tmp_path.glob("dump.compression_e*")) == ["dump.compression_e0.000", "dump.compression_e0.400"]
+
+
+# ------------------------------------------------------------------ bed: generation and compression
+SMALL_BED = {"n_agg": 10, "cyl_radius": 0.014, "cyl_height": 0.07, "check_time": 0.002, "max_time": 0.3,
+             "restart_time": 0.01}
+
+
+@pytest.fixture(scope="module")
+def small_bed(liggghts, tmp_path_factory) -> Path:
+    d = tmp_path_factory.mktemp("bed")
+    render("bed_generation", SMALL_BED, d)
+    run(d)
+    return d
+
+
+def test_bed_settles_at_rest_with_porosity_in_range(small_bed):
+    out = (small_bed / "run.out").read_text()
+    assert "INSERTED atoms 630 agglomerates 10" in out
+    assert "SETTLED at rest" in out
+    b = words(out, "BED")
+    assert b["ke_ratio"] < 1e-3, "kinetic energy below 0.1 % of the bed's potential energy"
+    # a 10-agglomerate bed in a cylinder 2.5 agglomerate diameters wide: walls loosen it
+    assert 0.35 <= b["porosity"] <= 0.65, b
+    t = read_table(small_bed / "bed.txt")
+    assert t["height"][-1] < t["height"][0], "the bed fell and settled"
+    assert (small_bed / "bed.restart").stat().st_size > 0
+    assert b["broken"] < 0.05 * b["intact"], "settling at 30 C breaks few bonds"
+    # agglomerate ids: one integer per agglomerate, as inserted
+    from spdem.dump import read_dump
+    f = read_dump(small_bed / "bed.dump")[-1]
+    assert len(np.unique(f["f_agglomerateID"])) == 10
+
+
+def test_loaded_plate_goes_down_and_stops(small_bed, tmp_path):
+    render("bed_compression", {"bed": str(small_bed), "temperature": 39, "load": 3.0, "ramp_time": 0.003,
+                               "steady_window": 0.012, "min_time": 0.01, "max_time": 0.15, "steady_tol": 0.003}, tmp_path)
+    out = run(tmp_path)
+    t = read_table(tmp_path / "bed_compression.txt")
+    assert "STEADY porosity stopped changing" in out, "the plate comes to rest within max_time"
+    assert t["height"][-1] < t["height"][0] - 1e-3, "the loaded plate moved down"
+    last = t["time_load"] > t["time_load"][-1] - 0.012
+    assert np.ptp(t["porosity"][last]) < 0.003 * 2
+    assert t["porosity"][-1] < t["porosity"][0]
+    force = 3.0e3 * np.pi * 0.014**2
+    assert np.mean(t["plate_force"][last]) == pytest.approx(force, rel=0.25), "the servo holds the load"
+    ramp = read_table(tmp_path / "ramp.txt")
+    # the ramp: ln f linear in the step, through f = 1 at step 0, down to about 0.015
+    slope = np.log(ramp["factor"][:-1]) / ramp["step"][:-1]
+    assert np.allclose(slope, slope[0], rtol=1e-3)
+    assert ramp["factor"][-1] == pytest.approx(0.015, rel=0.1)
+    assert np.all(np.diff(ramp["factor"]) < 0)
+
+
+def test_unloaded_bed_has_no_plate_and_stays(small_bed, tmp_path):
+    render("bed_compression", {"bed": str(small_bed), "temperature": 35, "load": 0, "ramp_time": 0.003,
+                               "steady_window": 0.012, "min_time": 0.0, "max_time": 0.1, "steady_tol": 0.003}, tmp_path)
+    out = run(tmp_path)
+    assert not any("servo" in ln or "plate.stl" in ln for ln in (tmp_path / "in.bed_compression").read_text().splitlines() if not ln.startswith("#"))
+    t = read_table(tmp_path / "bed_compression.txt")
+    assert np.all(t["plate_force"] == 0)
+    assert "STEADY porosity stopped changing" in out
+    assert abs(t["porosity"][-1] - t["porosity"][0]) < 0.05
+
+
+# ------------------------------------------------------------------ effects: lean deck against 'everything on'
+def test_everything_on_deck_costs_more(short_cylinder, tmp_path):
+    from spdem.scenes.pipeline import effects_saving
+    res = effects_saving(tmp_path, "tensile", repeats=1,
+                         values={"template": str(short_cylinder), "strain_max": 0.02, "dump_strains": ""})
+    lean = (tmp_path / "lean" / "in.tensile").read_text()
+    full = (tmp_path / "everything_on" / "in.tensile").read_text()
+    assert "gravity" not in "\n".join(ln for ln in lean.splitlines() if not ln.startswith("#"))
+    assert "fix             grav all gravity" in full and "dump            frames all custom 100" in full
+    assert len(list((tmp_path / "everything_on").glob("dump.tensile"))) == 1
+    assert res["ratio_loop_time"] > 1.0, res
+    assert json.loads((tmp_path / "effects.json").read_text())["ratio_wall_time"] == pytest.approx(res["ratio_wall_time"])
