@@ -59,7 +59,8 @@ def run_deck(deck: str | Path, workdir: Path, variables: Mapping[str, object] | 
     (workdir / "wrapper.in").write_text("\n".join(lines) + "\n")
     cmd = [*mpi_prefix(nprocs), str(LIGGGHTS), "-in", "wrapper.in"]
     env = dict(os.environ, OMPI_MCA_rmaps_base_oversubscribe="1")
-    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout, env=env)
+    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, errors="replace",
+                          timeout=timeout, env=env)
     out = proc.stdout + proc.stderr
     (workdir / "run.out").write_text(out)
     if check and proc.returncode != 0:
