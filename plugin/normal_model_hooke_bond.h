@@ -55,8 +55,10 @@ namespace ContactModels
   {
     // bond state kept in the contact history (slot 0)
     enum { UNBONDED = 0, BONDED = 1, BROKEN_TENSION = 2, BROKEN_SHEAR = 3 };
-    // dt_crit = dt_crit_coeff() sqrt(m_min / k_max)
+    // dt_crit = dt_crit_coeff() exp(-damping_stability() zeta) sqrt(m_min / k_max), zeta the
+    // normal damping ratio of the lightest pair (both measured: plugin/doc/hooke_bond.md)
     static double dt_crit_coeff() { return 0.3; }
+    static double damping_stability() { return 2.6; }
 
   public:
     NormalModel(LAMMPS * lmp, IContactHistorySetup * hsetup, class ContactModelBase * c) :
@@ -71,7 +73,7 @@ namespace ContactModels
       roll_factor(0.25), twist_factor(0.5), max_overlap(0.5), forming(false), damping_scale(1.0),
       fix_agglomerate(NULL), fix_broken(NULL), fix_intact(NULL),
       fix_broken_tension(NULL), fix_broken_shear(NULL),
-      m_min(0.0), kn_max(0.0), kt_max(0.0), dt_crit_base(0.0)
+      m_min(0.0), kn_max(0.0), kt_max(0.0), gamma_over_sqrt_kn(0.0), zeta_base(0.0), dt_crit_base(0.0)
     {
       if (c->is_wall())
         error->all(FLERR, "model hooke/bond bonds sub-particles to each other and cannot be used "
@@ -177,12 +179,13 @@ namespace ContactModels
       check_matrix(lmp, gamma_n, nt, absolute_damping ? "gamman_abs" : "gamman", 0.0, false, ">= 0");
       check_matrix(lmp, gamma_t, nt, absolute_damping ? "gammat_abs" : "gammat", 0.0, false, ">= 0");
 
-      kn_max = kt_max = 0.0;
+      kn_max = kt_max = gamma_over_sqrt_kn = 0.0;
       double stretch_max = 0.0;   // largest elastic stretch before a tensile break, per radsum
       const double rmin = registry.min_radius();
       for (int i = 1; i <= nt; i++)
         for (int j = 1; j <= nt; j++) {
           kn_max = fmax(kn_max, k_n[i][j]);
+          gamma_over_sqrt_kn = fmax(gamma_over_sqrt_kn, gamma_n[i][j] / sqrt(k_n[i][j]));
           kt_max = fmax(kt_max, k_t[i][j]);
           if (rmin > 0.0) stretch_max = fmax(stretch_max, strength_n[i][j] / k_n[i][j] / (2.0 * rmin));
         }
@@ -300,24 +303,40 @@ namespace ContactModels
       // 0.5 sqrt(m/k) and runs at 0.36; see plugin/doc/hooke_bond.md).
       const double k = fmax(kn_max, 2.5 * kt_max);
       dt_crit_base = (m_min < 1.0e300 && k > 0.0) ? dt_crit_coeff() * sqrt(m_min / k) : 0.0;
+      // Damping lowers the limit: a free bonded agglomerate (63 sub-particles, 40,000 steps)
+      // kept every bond up to 0.29 sqrt(m/k) undamped, up to 0.18 with zeta 0.215 and 0.12
+      // with zeta 0.358; exp(-2.6 zeta) stays below all three. zeta of the lightest pair
+      // (m_eff = m_min/2) at temperatureFactor 1, largest over the type pairs.
+      zeta_base = 0.0;
+      if (m_min < 1.0e300) {
+        const double meff = 0.5 * m_min;   // C_N = gamman meff (mass-scaled) or gamman_abs
+        zeta_base = absolute_damping ? gamma_over_sqrt_kn / (2.0 * sqrt(meff)) : 0.5 * gamma_over_sqrt_kn * sqrt(meff);
+      }
       if (comm->me == 0 && dt_crit_base > 0.0) {
-        char buf[256];
-        snprintf(buf, sizeof(buf), "model hooke/bond: stability limit dt_crit = 0.3 sqrt(m_min/k_max) = %g s at temperatureFactor %g; time step %g s = %.3g dt_crit\n",
-                 dt_crit_base / sqrt(factor), factor, update->dt, update->dt * sqrt(factor) / dt_crit_base);
+        char buf[320];
+        snprintf(buf, sizeof(buf), "model hooke/bond: stability limit dt_crit = 0.3 exp(-2.6 zeta) sqrt(m_min/k_max) = %g s "
+                 "(zeta %.3g) at temperatureFactor %g; time step %g s = %.3g dt_crit\n",
+                 dt_crit(), zeta(), factor, update->dt, update->dt / dt_crit());
         if (screen) fputs(buf, screen);
         if (logfile) fputs(buf, logfile);
       }
     }
 
+    // normal damping ratio at the current factor: kn scales with the factor, the damping
+    // with damping_scale (sqrt(factor) with dampingFollowsTemperature: zeta unchanged)
+    inline double zeta() const { return zeta_base * damping_scale / sqrt(factor); }
+    inline double dt_crit() const { return dt_crit_base / sqrt(factor) * exp(-damping_stability() * zeta()); }
+
     inline void check_timestep()
     {
       if (dt_crit_base <= 0.0) return;
-      const double dt_crit = dt_crit_base / sqrt(factor);
-      if (update->dt > dt_crit) {
-        char buf[512];
-        snprintf(buf, sizeof(buf), "model hooke/bond: time step %g s exceeds the stability limit dt_crit = 0.3 sqrt(m_min/k_max) = %g s "
-                 "(m_min %g kg, k_max %g N/m incl. temperatureFactor %g) at step " BIGINT_FORMAT "; use timestep <= %g (for accuracy about 0.3 dt_crit = %g)",
-                 update->dt, dt_crit, m_min, fmax(kn_max, 2.5 * kt_max) * factor, factor, update->ntimestep, dt_crit, 0.3 * dt_crit);
+      const double limit = dt_crit();
+      if (update->dt > limit) {
+        char buf[640];
+        snprintf(buf, sizeof(buf), "model hooke/bond: time step %g s exceeds the stability limit dt_crit = 0.3 exp(-2.6 zeta) sqrt(m_min/k_max) = %g s "
+                 "(m_min %g kg, k_max %g N/m incl. temperatureFactor %g, damping ratio zeta %.3g) at step " BIGINT_FORMAT
+                 "; use timestep <= %g (for accuracy about 0.3 dt_crit = %g)",
+                 update->dt, limit, m_min, fmax(kn_max, 2.5 * kt_max) * factor, factor, zeta(), update->ntimestep, limit, 0.3 * limit);
         error->all(FLERR, buf);
       }
     }
@@ -540,7 +559,7 @@ namespace ContactModels
     // per-atom properties
     FixPropertyAtom *fix_agglomerate, *fix_broken, *fix_intact, *fix_broken_tension, *fix_broken_shear;
     // stability limit
-    double m_min, kn_max, kt_max, dt_crit_base;
+    double m_min, kn_max, kt_max, gamma_over_sqrt_kn, zeta_base, dt_crit_base;
   };
 }
 }

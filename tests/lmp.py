@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Mapping
 
 import numpy as np
+from spdem.scenes.runner import mpi_prefix  # one definition of the MPI command line
 
 ROOT = Path(__file__).resolve().parents[1]
 LIGGGHTS = ROOT / "build" / "bin" / "liggghts"
@@ -29,13 +30,6 @@ class RunFailed(AssertionError):
         self.output = out
         tail = "\n".join(out.splitlines()[-25:])
         super().__init__(f"{' '.join(cmd)} exited {rc}:\n{tail}")
-
-
-def mpi_prefix(nprocs: int) -> list[str]:
-    if nprocs <= 1:
-        return []
-    extra = ["--allow-run-as-root"] if os.geteuid() == 0 else []
-    return ["mpirun", "-np", str(nprocs), "--oversubscribe", *extra]
 
 
 def quote(value: object) -> str:

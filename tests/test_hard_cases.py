@@ -10,18 +10,22 @@ formation on, and 1 and 2 MPI ranks agreeing within a stated tolerance.
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 import clusters
-from lmp import final_counts, read_table, run_deck
+from lmp import RunFailed, final_counts, read_table, run_deck
 
 GUARD = "maxOverlap 0.2"
 IMPACT_GUARD = "maxOverlap 0.4"
-SQRT_M_OVER_K = math.sqrt(900 * 4 / 3 * math.pi * 5.5e-4**3 / 8.0e4)   # 2.80e-6 s
-DT_CRIT = 0.3 * SQRT_M_OVER_K
+MASS = 900 * 4 / 3 * math.pi * 5.5e-4**3
+SQRT_M_OVER_K = math.sqrt(MASS / 8.0e4)                                  # 2.80e-6 s
+# the cluster decks' normal damping: gamman 2e5 1/s (mass-scaled), m_eff = m/2
+ZETA = 2.0e5 * (MASS / 2) / (2 * math.sqrt(8.0e4 * MASS / 2))            # 0.198
+DT_CRIT = 0.3 * math.exp(-2.6 * ZETA) * SQRT_M_OVER_K                    # the model's limit, 5.0e-7 s
 
 
 def check_series(t: dict[str, np.ndarray], natoms: int, energy_in: float) -> None:
@@ -43,6 +47,9 @@ def tensile(workdir: Path, nprocs: int = 1, **variables: object) -> tuple[tuple[
 def test_time_step_at_the_stability_limit(liggghts: Path, tmp_path: Path) -> None:
     steps = int(6000 * 1e-7 / DT_CRIT)
     counts, t = tensile(tmp_path, dt=f"{DT_CRIT * 0.999:.6e}", steps=steps, every=20)
+    log = (tmp_path / "run.out").read_text(errors="replace")
+    printed = float(re.search(r"stability limit dt_crit = .*? = (\S+) s \(zeta (\S+)\)", log).group(1))
+    assert printed == pytest.approx(DT_CRIT, rel=1e-4), "the model computes the damped limit as documented"
     for col in t.values():
         assert np.all(np.isfinite(col))
     assert np.all(np.diff(t["intact"][1:]) <= 0)
@@ -84,8 +91,8 @@ def test_fast_impact_one_and_two_ranks_agree(liggghts: Path, tmp_path: Path) -> 
 def test_softest_set_under_the_largest_load(liggghts: Path, tmp_path: Path) -> None:
     n = clusters.write_atoms(tmp_path, clusters.lattice_block(4, 4, 6))
     f = 0.015
-    # at 39 C the stability limit grows by 1/sqrt(f): use 0.3 dt_crit there
-    dt = 0.3 * DT_CRIT / math.sqrt(f)
+    # at 39 C the stability limit grows by 1/sqrt(f): dt = 0.09 sqrt(m/k(f)), half the damped limit
+    dt = 0.09 * SQRT_M_OVER_K / math.sqrt(f)
     steps = 20000
     out = run_deck("cluster_squeeze.in", tmp_path, {"F": f, "p": 4700.0, "dt": f"{dt:.6e}", "steps": steps,
                                                      "pair_extra": GUARD, "every": 200})
@@ -99,3 +106,15 @@ def test_softest_set_under_the_largest_load(liggghts: Path, tmp_path: Path) -> N
     last = z["step"] > 0.9 * steps
     assert np.ptp(z["ztop"][last]) < 1e-7
     assert final_counts(out)[0] == 0                         # soft, not broken
+
+
+def test_damping_lowers_the_refused_time_step(liggghts: Path, tmp_path: Path) -> None:
+    # between the damped limit (0.179 sqrt(m/k) here) and the undamped 0.3 sqrt(m/k): refused,
+    # with the limit in the message
+    dt = 1.01 * DT_CRIT
+    n = clusters.write_atoms(tmp_path, clusters.lattice_block(4, 4, 4))
+    with pytest.raises(RunFailed) as err:
+        run_deck("cluster_setup.in", tmp_path, {"pair_extra": GUARD, "dt": f"{dt:.6e}", "steps": 20, "every": 10})
+    out = err.value.output
+    assert "exceeds the stability limit dt_crit = 0.3 exp(-2.6 zeta)" in out
+    assert f"damping ratio zeta {ZETA:.3g}" in out and n == 64

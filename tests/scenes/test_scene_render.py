@@ -81,6 +81,8 @@ def test_timestep_rule_and_limit_message():
     assert P.choose_timestep(mat, 0.12) == pytest.approx(dt / math.sqrt(0.12))
     assert P.dt_crit_coeff() == pytest.approx(float(re.search(
         r"dt_crit_coeff\(\)\s*\{\s*return\s*([0-9.]+)", (ROOT / "plugin/normal_model_hooke_bond.h").read_text()).group(1)))
+    assert P.damping_stability() == pytest.approx(float(re.search(
+        r"damping_stability\(\)\s*\{\s*return\s*([0-9.]+)", (ROOT / "plugin/normal_model_hooke_bond.h").read_text()).group(1)))
     limit = P.dt_limit(mat, 1.0, P.damping_ratio(0.5))
     with pytest.raises(SceneError) as err:
         render_text("tensile", {"scale": "paper", "timestep": 2 * limit})

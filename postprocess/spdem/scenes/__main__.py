@@ -220,6 +220,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    from .runner import install_signal_handlers
+    install_signal_handlers()
     try:
         return args.func(args)
     except SceneError as exc:

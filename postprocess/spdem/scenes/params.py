@@ -23,11 +23,12 @@ m_eff = m / 2. ``gammat`` = ``gamman``. The contact model scales the damping wit
 sqrt(f) (constant damping ratio) when the temperature factor f changes.
 
 Time step: the contact model refuses dt above its stability limit
-dt_crit = C sqrt(m_min / k_max), k_max = f max(K_N, 2.5 K_T), with C read from the model's
-source (``dt_crit_coeff()`` in plugin/normal_model_hooke_bond.h, 0.3 when written). That
-limit holds without damping; with the contact damping, bonded agglomerates were measured
-to break up at smaller steps, so the renderer's limit is dt_crit exp(-2.6 zeta) (zeta the
-damping ratio; see ``dt_limit``). Decks use dt = ``dt_factor`` sqrt(m_min / k_max) with
+dt_crit = C exp(-D zeta) sqrt(m_min / k_max), k_max = f max(K_N, 2.5 K_T), zeta the normal
+damping ratio of the lightest pair, with C and D read from the model's source
+(``dt_crit_coeff()``, ``damping_stability()`` in plugin/normal_model_hooke_bond.h, 0.3
+and 2.6 when written): without damping the limit is 0.3 sqrt(m/k); with the contact
+damping, bonded agglomerates were measured to break up at smaller steps. The renderer
+applies the same limit before LIGGGHTS runs (see ``dt_limit``). Decks use dt = ``dt_factor`` sqrt(m_min / k_max) with
 dt_factor = 0.1 by default (the paper's 1e-7 s is 0.036 sqrt(m/k)); a time step given by
 hand above the limit is refused here with the limit in the message.
 """
@@ -60,14 +61,26 @@ MODEL_SOURCE = ROOT / "plugin" / "normal_model_hooke_bond.h"
 DEFAULT_DT_CRIT_COEFF = 0.3
 
 
-def dt_crit_coeff(source: Path = MODEL_SOURCE) -> float:
-    """C in the model's dt_crit = C sqrt(m_min/k_max), read from the plugin source."""
+DEFAULT_DAMPING_STABILITY = 2.6
+
+
+def _model_constant(name: str, default: float, source: Path) -> float:
     try:
         text = source.read_text()
     except OSError:
-        return DEFAULT_DT_CRIT_COEFF
-    m = re.search(r"dt_crit_coeff\(\)\s*\{\s*return\s*([0-9.eE+-]+)\s*;", text)
-    return float(m.group(1)) if m else DEFAULT_DT_CRIT_COEFF
+        return default
+    m = re.search(name + r"\(\)\s*\{\s*return\s*([0-9.eE+-]+)\s*;", text)
+    return float(m.group(1)) if m else default
+
+
+def dt_crit_coeff(source: Path = MODEL_SOURCE) -> float:
+    """C in the model's dt_crit = C exp(-D zeta) sqrt(m_min/k_max), read from the plugin source."""
+    return _model_constant("dt_crit_coeff", DEFAULT_DT_CRIT_COEFF, source)
+
+
+def damping_stability(source: Path = MODEL_SOURCE) -> float:
+    """D in the model's dt_crit = C exp(-D zeta) sqrt(m_min/k_max), read from the plugin source."""
+    return _model_constant("damping_stability", DEFAULT_DAMPING_STABILITY, source)
 
 
 # ---------------------------------------------------------------- temperature
@@ -164,9 +177,6 @@ def dt_scale(mat: Material, factor: float) -> float:
     return math.sqrt(mat.mass / k_max(mat, factor))
 
 
-DAMPING_STABILITY = 2.6   # dt limit = dt_crit exp(-2.6 zeta), measured (see module doc)
-
-
 def dt_limit(mat: Material, factor: float, zeta: float = 0.0) -> float:
     """Stability limit (s): the model's dt_crit, lowered for the contact damping ratio zeta.
 
@@ -174,7 +184,7 @@ def dt_limit(mat: Material, factor: float, zeta: float = 0.0) -> float:
     without damping it stays whole at 0.29 sqrt(m/k); with restitution 0.5 (zeta 0.215)
     bonds break from 0.19 (0.18 holds), with 0.3 (zeta 0.34) from 0.14 (0.12 holds).
     dt_crit exp(-2.6 zeta) stays below those: 0.172 and 0.124 sqrt(m/k)."""
-    return dt_crit_coeff() * dt_scale(mat, factor) * math.exp(-DAMPING_STABILITY * zeta)
+    return dt_crit_coeff() * dt_scale(mat, factor) * math.exp(-damping_stability() * zeta)
 
 
 def choose_timestep(mat: Material, factor: float, dt_factor: float = 0.1,
@@ -189,11 +199,11 @@ def choose_timestep(mat: Material, factor: float, dt_factor: float = 0.1,
             raise SceneError(
                 what,
                 f"{dt:g} s exceeds the stability limit {limit:.4g} s = {dt_crit_coeff():g} sqrt(m_min/k_max) "
-                f"exp(-{DAMPING_STABILITY:g} zeta) (m_min {mat.mass:.4g} kg, k_max {k_max(mat, factor):.4g} N/m at "
+                f"exp(-{damping_stability():g} zeta) (m_min {mat.mass:.4g} kg, k_max {k_max(mat, factor):.4g} N/m at "
                 f"temperature factor {factor:g}, damping ratio {zeta:.3g}); use {what} <= {limit:.4g} s "
                 f"(default {0.1 * dt_scale(mat, factor):.4g} s)")
         return dt
-    top = dt_crit_coeff() * math.exp(-DAMPING_STABILITY * zeta)
+    top = dt_crit_coeff() * math.exp(-damping_stability() * zeta)
     if not (0.0 < dt_factor <= top):
         raise SceneError("dt_factor", f"must be in (0, {top:.3g}] (dt / sqrt(m_min/k_max); the stability limit at "
                                       f"damping ratio {zeta:.3g}), got {dt_factor:g}")

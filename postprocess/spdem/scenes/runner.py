@@ -23,8 +23,10 @@ import json
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
+import threading
 import time
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import dataclass, field
@@ -42,6 +44,65 @@ def mpi_prefix(nprocs: int) -> list[str]:
         return []
     extra = ["--allow-run-as-root"] if hasattr(os, "geteuid") and os.geteuid() == 0 else []
     return ["mpirun", "-np", str(nprocs), "--oversubscribe", *extra]
+
+
+# ----------------------------------------------------------------------------- child processes
+# Every LIGGGHTS (or mpirun) child runs in its own process group and is registered here, so
+# that a timeout, Ctrl-C or a SIGTERM to Python ends the whole group (mpirun and its ranks)
+# instead of leaving orphaned ranks running; restart files written so far stay for a resume.
+_CHILDREN: set[subprocess.Popen] = set()
+_CHILDREN_LOCK = threading.Lock()
+
+
+def _end_group(proc: subprocess.Popen, grace: float = 10.0) -> None:
+    if proc.poll() is not None:
+        return
+    for sig, wait in ((signal.SIGTERM, grace), (signal.SIGKILL, 5.0)):
+        try:
+            os.killpg(proc.pid, sig)
+        except ProcessLookupError:
+            return
+        try:
+            proc.wait(timeout=wait)
+            return
+        except subprocess.TimeoutExpired:
+            continue
+
+
+def end_children() -> None:
+    """End every running child started by `run_process` (its whole process group)."""
+    with _CHILDREN_LOCK:
+        procs = list(_CHILDREN)
+    for proc in procs:
+        _end_group(proc)
+
+
+def install_signal_handlers() -> None:
+    """On SIGTERM/SIGHUP end the children, then exit with 128 + signal (call from a CLI main)."""
+    def handler(signum: int, _frame: object) -> None:
+        end_children()
+        raise SystemExit(128 + signum)
+    for sig in (signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, handler)
+
+
+def run_process(cmd: list[str], cwd: Path, stdout: Any, timeout: float | None = None,
+                env: dict | None = None) -> int:
+    """Run `cmd` in its own process group; return its exit code. On timeout the group is
+    ended and subprocess.TimeoutExpired raised; on any other interruption (KeyboardInterrupt,
+    SystemExit) the group is ended and the exception passes on."""
+    proc = subprocess.Popen(cmd, cwd=cwd, stdout=stdout, stderr=subprocess.STDOUT, env=env,
+                            start_new_session=True)
+    with _CHILDREN_LOCK:
+        _CHILDREN.add(proc)
+    try:
+        return proc.wait(timeout=timeout)
+    except BaseException:
+        _end_group(proc)
+        raise
+    finally:
+        with _CHILDREN_LOCK:
+            _CHILDREN.discard(proc)
 
 
 def manifest(rundir: Path) -> dict:
@@ -124,8 +185,7 @@ def run_dir(rundir: str | Path, nprocs: int = 1, timeout: float | None = None, f
     t0 = time.time()
     try:
         with open(rundir / "run.out", "w") as out:
-            proc = subprocess.run(cmd, cwd=rundir, stdout=out, stderr=subprocess.STDOUT, timeout=timeout, env=env)
-        rc = proc.returncode
+            rc = run_process(cmd, rundir, out, timeout=timeout, env=env)
         msg = ""
     except subprocess.TimeoutExpired:
         rc, msg = -9, f"timeout after {timeout:g} s (restart files, if any, let it resume)"
