@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Mapping
 
 import numpy as np
+from spdem.scenes.analysis import read_table as _read_table  # one table reader
 from spdem.scenes.runner import mpi_prefix  # one definition of the MPI command line
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -63,10 +64,9 @@ def run_deck(deck: str | Path, workdir: Path, variables: Mapping[str, object] | 
 
 
 def read_table(path: Path) -> dict[str, np.ndarray]:
-    """Columns of a `fix print` table whose first line holds the column names."""
-    data = np.genfromtxt(path, names=True)
-    data = np.atleast_1d(data)
-    return {name: np.asarray(data[name], dtype=float) for name in data.dtype.names}
+    """Columns of a `fix print` table whose first line holds the column names, every row as
+    written (the package's reader, without its time-series clean-up)."""
+    return _read_table(path, series=False)
 
 
 def final_counts(out: str) -> tuple[int, ...]:

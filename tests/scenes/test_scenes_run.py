@@ -151,6 +151,40 @@ def test_loaded_plate_goes_down_and_stops(small_bed, tmp_path):
     assert np.all(np.diff(ramp["factor"]) < 0)
 
 
+def test_loaded_run_resumes_where_it_was_interrupted(small_bed, tmp_path):
+    """A restart in the middle of a loaded run (hard case of issue 6, scene level): the run is
+    made once to the end; then resumed from its last periodic restart file, as after an
+    interruption. The servo plate must come back where it was (not re-placed on the bed),
+    and the resumed run must end in the same state."""
+    values = {"bed": str(small_bed), "temperature": 39, "load": 3.0, "ramp_time": 0.003,
+              "steady_window": 0.012, "min_time": 0.01, "max_time": 0.15, "steady_tol": 0.003,
+              "restart_time": 0.004}
+    render("bed_compression", values, tmp_path)
+    run(tmp_path)
+    ref = read_table(tmp_path / "bed_compression.txt")
+    ref_final = words((tmp_path / "run.out").read_text(), "BEDLOAD")
+    from spdem.scenes.runner import restart_file
+    rs = restart_file(tmp_path)
+    assert rs is not None
+    (tmp_path / "done.json").unlink()
+    r = run_dir(tmp_path, nprocs=1, timeout=600)
+    assert r.ok and r.resumed, r.message
+    out = (tmp_path / "run.out").read_text()
+    t = read_table(tmp_path / "bed_compression.txt")      # every row: the reference, then the resumed ones
+    n_ref = len(ref["step"])
+    again = {k: v[n_ref:] for k, v in t.items()}          # rows the resumed run appended
+    assert np.all(t["atoms"] == t["atoms"][0])
+    assert len(again["step"]) > 0 and again["step"][0] > ref["step"][0], "resumed inside the loaded phase"
+    for k in range(len(again["step"])):
+        i = np.flatnonzero(ref["step"] == again["step"][k])
+        if i.size:                                          # the same step in both runs
+            assert again["height"][k] == pytest.approx(ref["height"][i[0]], abs=2e-5), \
+                f"plate height at step {again['step'][k]:.0f}: resumed {again['height'][k]} vs {ref['height'][i[0]]}"
+    final = words(out, "BEDLOAD")
+    assert final["porosity"] == pytest.approx(ref_final["porosity"], abs=2e-3)
+    assert final["atoms"] == ref_final["atoms"] and final["broken"] == ref_final["broken"]
+
+
 def test_unloaded_bed_has_no_plate_and_stays(small_bed, tmp_path):
     render("bed_compression", {"bed": str(small_bed), "temperature": 35, "load": 0, "ramp_time": 0.003,
                                "steady_window": 0.012, "min_time": 0.0, "max_time": 0.1, "steady_tol": 0.003}, tmp_path)

@@ -32,15 +32,42 @@ import numpy as np
 from spdem.targets import PAPER
 
 
-def read_table(path: Path) -> dict[str, np.ndarray]:
-    """Columns of a ``fix print`` table whose first line holds the names; a row repeating
-    the step of the row before (a new run starting on an output step) is dropped."""
-    data = np.atleast_1d(np.genfromtxt(path, names=True))
-    cols = {n: np.asarray(data[n], dtype=float) for n in data.dtype.names}
-    if "step" in cols and len(cols["step"]) > 1:
-        keep = np.concatenate([[True], np.diff(cols["step"]) != 0])
-        cols = {k: v[keep] for k, v in cols.items()}
-    return cols
+def read_table(path: Path, series: bool = True) -> dict[str, np.ndarray]:
+    """Columns of a ``fix print`` table whose first line holds the names.
+
+    Title lines repeated further down (a resumed run appends its own) are skipped. With
+    ``series`` (and a ``step`` column) the rows form one time series: a row repeating the
+    step of the row before (a new run starting on an output step) is dropped, and where the
+    step goes back (a run resumed from an earlier restart file) the earlier rows from that
+    step on are replaced by the resumed ones."""
+    path = Path(path)
+    lines = path.read_text(errors="replace").splitlines()
+    if not lines:
+        raise ValueError(f"{path}: empty table")
+    names = lines[0].lstrip("#").split()
+    rows: list[list[float]] = []
+    for ln in lines[1:]:
+        words = ln.split()
+        if not words or words == names:
+            continue
+        try:
+            row = [float(w) for w in words]
+        except ValueError:
+            continue                      # a title or message line
+        if len(row) == len(names):
+            rows.append(row)
+    data = np.array(rows, dtype=float).reshape(-1, len(names))
+    if series and "step" in names and len(data) > 1:
+        step = data[:, names.index("step")]
+        keep: list[int] = []
+        for k in range(len(step)):
+            while keep and step[keep[-1]] > step[k]:
+                keep.pop()                # superseded by the resumed run
+            if keep and step[keep[-1]] == step[k]:
+                continue
+            keep.append(k)
+        data = data[keep]
+    return {n: data[:, i].copy() for i, n in enumerate(names)}
 
 
 def _run_text(d: Path) -> str:
