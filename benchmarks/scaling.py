@@ -6,7 +6,8 @@ neighbour pair bonded and in contact, a velocity ramp keeps it moving).
 
 - cost per atom-step for 1k, 5k, 20k and 68k sub-particles (68k = the paper's bed size):
   it should stay flat;
-- parallel efficiency E = t1 / (2 t2) with 1 and 2 ranks for 20k and 68k sub-particles
+- parallel efficiency E = t1 / (2 t2) with 1 and 2 ranks for 2k (1000 per rank), 20k and
+  68k sub-particles
   (run one after the other on the same machine; noisy if the machine is shared);
 - memory: LIGGGHTS' own estimate ('Memory usage per processor', the per-atom arrays,
   neighbour lists and contact history) against size, and its slope = bytes per
@@ -32,7 +33,7 @@ sys.path.insert(0, str(ROOT / "tests"))
 from lmp import LIGGGHTS, mpi_prefix  # noqa: E402
 
 DECKS = ROOT / "benchmarks" / "decks"
-SHAPES = {1000: (10, 10, 10), 5000: (10, 10, 50), 20000: (20, 20, 50), 68000: (34, 40, 50)}
+SHAPES = {1000: (10, 10, 10), 2000: (10, 10, 20), 5000: (10, 10, 50), 20000: (20, 20, 50), 68000: (34, 40, 50)}
 
 
 def run(n: int, steps: int, nprocs: int, work: Path) -> tuple[float, float]:
@@ -58,6 +59,9 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=2)
     ap.add_argument("--atom-steps", type=float, default=2.0e7, help="work per timed run")
     ap.add_argument("--sizes", type=int, nargs="+", default=sorted(SHAPES))
+    ap.add_argument("--mpi-sizes", type=int, nargs="*", default=[2000, 20000, 68000],
+                    help="sizes also run on 2 ranks (2000: 1000 sub-particles per rank, the granularity "
+                         "of the paper's bed on 64 cores)")
     ap.add_argument("--out", type=Path)
     args = ap.parse_args()
     rows, mem = [], {}
@@ -69,7 +73,7 @@ def main() -> None:
             mem[n] = max(r for _, r in t1)
             cost1 = statistics.median(t for t, _ in t1) / (n * steps)
             eff = None
-            if n >= 20000:
+            if n in args.mpi_sizes:
                 t2 = statistics.median(run(n, steps, 2, work)[0] for _ in range(args.repeat))
                 eff = statistics.median(t for t, _ in t1) / (2 * t2)
             rows.append((n, steps, cost1, eff))

@@ -19,14 +19,14 @@ from pathlib import Path
 import numpy as np
 
 from spdem import quantities as q
+from spdem.scenes.analysis import read_table
 
 PAPER = {"tensile_max": 4.9e5, "tensile_strain": 0.030, "tensile_yield": 1.4e5, "elongation": 0.06,
          "plateau": 5.5e5}
 
 
 def table(path: Path) -> dict[str, np.ndarray]:
-    d = np.atleast_1d(np.genfromtxt(path, names=True))
-    return {n: np.asarray(d[n], float) for n in d.dtype.names}
+    return read_table(path)
 
 
 def tensile_row(name: str, t: dict[str, np.ndarray], wall: str) -> str:

@@ -2,7 +2,10 @@
 # make validate: the long validation runs of docs/validation.md (not part of the suite).
 #   1. tensile test at the paper's scale, K_T/K_N = 2/7 (default) and 0.1 (calibrated)
 #   2. tensile at the reduced scale for the same two K_T, and two rolling stiffnesses
-#   3. compression at the paper's scale
+#   3. compression at the paper's scale (K_T/K_N 2/7 and 0.1)
+#   3b. resolution series: tensile and compression at 5 and 7 sub-particles per radius
+#       (the paper's 10 is 1 and 3); the bed at 5, 7, 10 is docs/validation.md's bed section
+#   5. Figure 11 (final porosity against load, 35/37/39 C) at the reduced scale
 #   4. hard cases at full scale: the paper-scale tensile at the stability limit and at
 #      ten times the pulling speed
 # Results: results/validate/<case>/ (run directories) and results/validate/summary.md.
@@ -15,6 +18,7 @@ mkdir -p "$OUT"
 run() {  # name scene params...
   local name=$1 scene=$2; shift 2
   local sets=(); for p in "$@"; do sets+=(--set "$p"); done
+  if [ -n "${ONLY:-}" ] && ! [[ $name =~ $ONLY ]]; then return; fi   # ONLY=regex: a subset
   if [ -f "$OUT/$name/done.json" ]; then echo "[validate] $name: done before, skipped"; return; fi
   echo "[validate] $name: $scene $*"
   $PY -m spdem.scenes render "$scene" --out "$OUT/$name" "${sets[@]}" --run --np "${NP:-1}" --timeout 20000 \
@@ -26,7 +30,26 @@ for kt in 0.285714 0.1; do for rf in 0.25 0.02; do
   run "tensile_reduced_kt${kt}_rf${rf}" tensile kt_ratio=$kt rolling_factor=$rf twisting_factor=$rf strain_max=0.08
 done; done
 run compression_paper     compression scale=paper
-run hard_tensile_paper_dtcrit tensile scale=paper kt_ratio=0.1 dt_factor=0.299 strain_max=0.05
+run compression_paper_kt0.1 compression scale=paper kt_ratio=0.1
+# resolution series (sub-particles per agglomerate radius 5, 7 and the paper's 10), K_T/K_N = 0.1
+for n in 5 7; do
+  run "res${n}_tensile"     tensile sub_per_radius=$n kt_ratio=0.1 strain_max=0.06
+  run "res${n}_compression" compression sub_per_radius=$n kt_ratio=0.1
+done
+run hard_tensile_paper_dtcrit tensile scale=paper kt_ratio=0.1 dt_factor=0.171 strain_max=0.05   # 0.999 x the damped limit 0.3 exp(-2.6 x 0.215)
 run hard_tensile_paper_10x    tensile scale=paper kt_ratio=0.1 pull_speed=1.0 strain_max=0.05
+# Figure 11 at the reduced scale: final porosity against load at 35, 37, 39 C from one
+# settled bed (BED=dir of a finished bed_generation run to reuse one, e.g. the demo's).
+if [ -z "${ONLY:-}" ] || [[ fig11 =~ $ONLY ]]; then
+  FIG=$OUT/fig11_reduced
+  BED=${BED:-$FIG/bed_generation}
+  if [ ! -f "$BED/done.json" ]; then
+    $PY -m spdem.scenes render bed_generation --out "$BED" --set max_time=0.15 --run --np 2 --timeout 20000
+  fi
+  $PY -m spdem.scenes sweep bed_compression --out "$FIG/bed_compression" --set "bed=$BED" --set max_time=0.15 \
+    --vary temperature=35,37,39 --vary load=0.5,1.4,2.8 --np 1 --jobs 2 --timeout 20000 || echo "[validate] fig11: some runs FAILED"
+  [ "$BED" = "$FIG/bed_generation" ] || { rm -rf "$FIG/bed_generation"; ln -s "$(realpath "$BED")" "$FIG/bed_generation"; }
+  $PY -m spdem.scenes report "$FIG" --out "$FIG/report"
+fi
 $PY benchmarks/summarise_validation.py "$OUT" > "$OUT/summary.md"
 cat "$OUT/summary.md"

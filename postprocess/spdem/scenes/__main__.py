@@ -134,6 +134,16 @@ def cmd_effects(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_report(args: argparse.Namespace) -> int:
+    from .analysis import postprocess
+    work = Path(args.work)
+    if not work.is_dir():
+        raise SceneError("work", f"{work} is not a directory")
+    s = postprocess(work, Path(args.out))
+    print(f"report: {s['report']}; summary: {Path(args.out) / 'summary.md'}")
+    return 0
+
+
 def cmd_demo(args: argparse.Namespace) -> int:
     from .pipeline import demo
     return demo(Path(args.out), work=Path(args.work), loads=args.loads, temperatures=args.temperatures,
@@ -197,6 +207,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--repeats", type=int, default=2)
     p.add_argument("--np", type=int, default=1)
     p.set_defaults(func=cmd_effects)
+
+    p = sub.add_parser("report", help="numbers, plots, pictures and a report of finished runs laid out as the demo's "
+                                      "(WORK/tensile, WORK/compression, WORK/bed_generation, WORK/bed_compression/*)")
+    p.add_argument("work", help="folder of run directories")
+    p.add_argument("--out", required=True, help="results folder (summary.md, report/report.md, pictures/)")
+    p.set_defaults(func=cmd_report)
 
     p = sub.add_parser("demo", help="the reduced-scale pipeline end to end (scripts/demo.sh)")
     p.add_argument("--out", default="results/demo", help="results folder")

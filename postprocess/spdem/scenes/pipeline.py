@@ -175,20 +175,23 @@ def demo(out: Path, work: Path, loads: list[float], temperatures: list[float], e
         base = {**sv, "bed": str(bed), **(load_values or {})}
         sweep_dir = work / "bed_compression"
         dirs = render_sweep("bed_compression", base, {"temperature": temperatures, "load": loads}, sweep_dir)
-        res = run_many(dirs, nprocs=1, jobs=jobs, desc="bed compression")
+        # single-rank runs, all at once: with 3 runs on 2 cores the work is shared evenly
+        # (finished in 3/2 of one run) instead of two rounds (2 runs, then 1 with a core idle)
+        res = run_many(dirs, nprocs=1, jobs=max(jobs, len(dirs)), desc="bed compression")
         _log("bed compression:\n" + summary(res))
         failures += [str(x.rundir) for x in res if not x.ok]
         stage("bed_compression", t)
         # 5. more temperatures if they fit
         if extra_temperatures:
-            per_run = max((x.wall for x in res if not x.skipped), default=0.0)
+            # core-seconds of one run (the runs above shared `jobs` cores), then n runs at once
+            per_run = max((x.wall for x in res if not x.skipped), default=0.0) * min(1.0, jobs / max(1, len(dirs)))
             n = len(extra_temperatures) * len(extra_loads)
-            need = per_run * max(1, -(-n // max(1, jobs)))
+            need = per_run * max(1.0, n / max(1, jobs))
             left = budget - (time.time() - t0) - 120.0
             if need <= left:
                 t = time.time()
                 dirs = render_sweep("bed_compression", base, {"temperature": extra_temperatures, "load": extra_loads}, sweep_dir)
-                res = run_many(dirs, nprocs=1, jobs=jobs, desc="bed compression (more T)")
+                res = run_many(dirs, nprocs=1, jobs=max(jobs, len(dirs)), desc="bed compression (more T)")
                 _log("bed compression (more temperatures):\n" + summary(res))
                 failures += [str(x.rundir) for x in res if not x.ok]
                 stage("bed_compression_more_T", t)

@@ -259,7 +259,7 @@ def run_many(dirs: Iterable[Path], nprocs: int = 1, jobs: int = 1, timeout: floa
     """Run directories ``jobs`` at a time (each with ``nprocs`` MPI ranks); failures are
     collected, not raised. A tqdm bar shows the progress."""
     dirs = list(dirs)
-    if nprocs * jobs > 2 and os.environ.get("SPDEM_ALLOW_OVERSUBSCRIBE") != "1":
+    if nprocs * jobs > (os.cpu_count() or 1) and os.environ.get("SPDEM_ALLOW_OVERSUBSCRIBE") != "1":
         print(f"spdem.scenes: note: {jobs} jobs x {nprocs} ranks on a {os.cpu_count()}-core machine", file=sys.stderr)
     try:
         from tqdm import tqdm

@@ -102,7 +102,7 @@ COMMON: dict[str, Param] = {
     "allow_extrapolation": Param(False, "allow temperatures outside [30, 39] C (fit extrapolated)", "bool"),
     "restitution": Param(0.5, "normal restitution coefficient of a sub-particle pair (sets gamman)", positive=True),
     "kt_ratio": Param(2.0 / 7.0, "K_T / K_N", positive=True),
-    "dt_factor": Param(0.1, "time step / sqrt(m_min/k_max) (the model refuses > 0.3)", positive=True),
+    "dt_factor": Param(0.1, "time step / sqrt(m_min/k_max) (the model refuses > 0.3 exp(-2.6 zeta): 0.17 with restitution 0.5, 0.12 with 0.3)", positive=True),
     "timestep": Param(None, "explicit time step (s), checked against the stability limit", positive=True, unit="s"),
     "bond_gap": Param(None, "bonds form where distance <= (1 + bond_gap)(r_i + r_j) (default: from the template, else 0.001: touching within 0.1 % of r_i + r_j)", nonneg=True),
     "rolling_factor": Param(0.25, "bond rolling stiffness K_N a^2 x this", nonneg=True),

@@ -1,0 +1,68 @@
+#!/usr/bin/env python3
+"""Several stress-strain curves (scene tables) on one plot, with the paper's marks.
+
+Usage:
+  benchmarks/plot_curves.py --mode compression --out docs/validation/compression.png \\
+      "paper scale=results/validate/compression_paper_kt0.1/compression.txt" \\
+      "7 per radius=results/validate/res7_compression/compression.txt"
+
+Each curve is LABEL=TABLE, TABLE a `tensile.txt` or `compression.txt` written by the
+scene decks (columns strain, stress, broken). A second panel shows the broken bonds.
+"""
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from spdem.scenes.analysis import read_table  # noqa: E402
+from spdem.targets import PAPER  # noqa: E402
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--mode", choices=["tensile", "compression"], required=True)
+    ap.add_argument("--out", type=Path, required=True)
+    ap.add_argument("--title", default=None)
+    ap.add_argument("curves", nargs="+", metavar="LABEL=TABLE")
+    args = ap.parse_args(argv)
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.2))
+    for item in args.curves:
+        label, _, path = item.partition("=")
+        if not path:
+            ap.error(f"curve {item!r}: expected LABEL=TABLE")
+        t = read_table(Path(path))
+        ax.plot(100 * t["strain"], t["stress"] / 1e3, lw=1.2, label=label)
+        bx.plot(100 * t["strain"], t["broken"] / t["atoms"][0], lw=1.2, label=label)
+    if args.mode == "tensile":
+        ax.axhline(PAPER.tensile_yield_stress / 1e3, color="tab:red", ls="--", lw=0.8, label="paper: yield 140 kPa")
+        ax.plot(100 * PAPER.tensile_strain_at_max, PAPER.tensile_max_stress / 1e3, "*", ms=12, color="tab:red",
+                label="paper: max 490 kPa at 3.0 %")
+        ax.axvline(100 * PAPER.tensile_elongation, color="tab:red", ls=":", lw=0.8, label="paper: elongation ~6 %")
+    else:
+        ax.axhline(PAPER.compression_plateau_stress / 1e3, color="tab:red", ls="--", lw=0.8,
+                   label="paper: plateau 550 kPa")
+    ax.set_xlabel("strain (%)")
+    ax.set_ylabel("engineering stress (kPa)")
+    ax.set_title(args.title or ("Tensile test" if args.mode == "tensile" else "Uniaxial compression"))
+    ax.set_xlim(left=0)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    bx.set_xlabel("strain (%)")
+    bx.set_ylabel("broken bonds per sub-particle")
+    bx.set_title("Broken bonds")
+    bx.set_xlim(left=0)
+    bx.grid(alpha=0.3)
+    fig.tight_layout()
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(args.out, dpi=120)
+    print(f"wrote {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
