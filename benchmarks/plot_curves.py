@@ -19,8 +19,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from spdem.plots import add_paper_marks  # noqa: E402
 from spdem.scenes.analysis import read_table  # noqa: E402
-from spdem.targets import PAPER  # noqa: E402
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -38,14 +38,7 @@ def main(argv: list[str] | None = None) -> int:
         t = read_table(Path(path))
         ax.plot(100 * t["strain"], t["stress"] / 1e3, lw=1.2, label=label)
         bx.plot(100 * t["strain"], t["broken"] / t["atoms"][0], lw=1.2, label=label)
-    if args.mode == "tensile":
-        ax.axhline(PAPER.tensile_yield_stress / 1e3, color="tab:red", ls="--", lw=0.8, label="paper: yield 140 kPa")
-        ax.plot(100 * PAPER.tensile_strain_at_max, PAPER.tensile_max_stress / 1e3, "*", ms=12, color="tab:red",
-                label="paper: max 490 kPa at 3.0 %")
-        ax.axvline(100 * PAPER.tensile_elongation, color="tab:red", ls=":", lw=0.8, label="paper: elongation ~6 %")
-    else:
-        ax.axhline(PAPER.compression_plateau_stress / 1e3, color="tab:red", ls="--", lw=0.8,
-                   label="paper: plateau 550 kPa")
+    add_paper_marks(ax, args.mode)
     ax.set_xlabel("strain (%)")
     ax.set_ylabel("engineering stress (kPa)")
     ax.set_title(args.title or ("Tensile test" if args.mode == "tensile" else "Uniaxial compression"))

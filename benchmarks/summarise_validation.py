@@ -25,10 +25,6 @@ PAPER = {"tensile_max": 4.9e5, "tensile_strain": 0.030, "tensile_yield": 1.4e5, 
          "plateau": 5.5e5}
 
 
-def table(path: Path) -> dict[str, np.ndarray]:
-    return read_table(path)
-
-
 def tensile_row(name: str, t: dict[str, np.ndarray], wall: str) -> str:
     e, s = t["strain"], t["stress"]
     smax, emax = q.max_stress(e, s)
@@ -65,9 +61,9 @@ def main() -> None:
     tens, comp = [], []
     for run in sorted(p for p in args.results.iterdir() if p.is_dir()):
         if (run / "tensile.txt").exists():
-            tens.append(tensile_row(run.name, table(run / "tensile.txt"), wall_time(run)))
+            tens.append(tensile_row(run.name, read_table(run / "tensile.txt"), wall_time(run)))
         if (run / "compression.txt").exists():
-            comp.append(compression_row(run.name, table(run / "compression.txt"), wall_time(run)))
+            comp.append(compression_row(run.name, read_table(run / "compression.txt"), wall_time(run)))
     print("## Tensile\n")
     print("| run | sub-particles | coordination | yield (Pa) | max stress (Pa) (vs 4.9e5) | strain at max (%) "
           "| elongation at failure (%) | broken bonds | wall |")

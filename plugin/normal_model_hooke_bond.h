@@ -314,9 +314,9 @@ namespace ContactModels
       }
       if (comm->me == 0 && dt_crit_base > 0.0) {
         char buf[320];
-        snprintf(buf, sizeof(buf), "model hooke/bond: stability limit dt_crit = 0.3 exp(-2.6 zeta) sqrt(m_min/k_max) = %g s "
+        snprintf(buf, sizeof(buf), "model hooke/bond: stability limit dt_crit = %g exp(-%g zeta) sqrt(m_min/k_max) = %g s "
                  "(zeta %.3g) at temperatureFactor %g; time step %g s = %.3g dt_crit\n",
-                 dt_crit(), zeta(), factor, update->dt, update->dt / dt_crit());
+                 dt_crit_coeff(), damping_stability(), dt_crit(), zeta(), factor, update->dt, update->dt / dt_crit());
         if (screen) fputs(buf, screen);
         if (logfile) fputs(buf, logfile);
       }
@@ -333,10 +333,11 @@ namespace ContactModels
       const double limit = dt_crit();
       if (update->dt > limit) {
         char buf[640];
-        snprintf(buf, sizeof(buf), "model hooke/bond: time step %g s exceeds the stability limit dt_crit = 0.3 exp(-2.6 zeta) sqrt(m_min/k_max) = %g s "
+        snprintf(buf, sizeof(buf), "model hooke/bond: time step %g s exceeds the stability limit dt_crit = %g exp(-%g zeta) sqrt(m_min/k_max) = %g s "
                  "(m_min %g kg, k_max %g N/m incl. temperatureFactor %g, damping ratio zeta %.3g) at step " BIGINT_FORMAT
                  "; use timestep <= %g (for accuracy about 0.3 dt_crit = %g)",
-                 update->dt, limit, m_min, fmax(kn_max, 2.5 * kt_max) * factor, factor, zeta(), update->ntimestep, limit, 0.3 * limit);
+                 update->dt, dt_crit_coeff(), damping_stability(), limit, m_min, fmax(kn_max, 2.5 * kt_max) * factor, factor, zeta(),
+                 update->ntimestep, limit, 0.3 * limit);
         error->all(FLERR, buf);
       }
     }

@@ -11,13 +11,12 @@ from __future__ import annotations
 import os
 import re
 import shutil
-import subprocess
 from pathlib import Path
 from typing import Mapping
 
 import numpy as np
 from spdem.scenes.analysis import read_table as _read_table  # one table reader
-from spdem.scenes.runner import mpi_prefix  # one definition of the MPI command line
+from spdem.scenes.runner import mpi_prefix, run_process  # one definition of the MPI command line
 
 ROOT = Path(__file__).resolve().parents[1]
 LIGGGHTS = ROOT / "build" / "bin" / "liggghts"
@@ -54,12 +53,11 @@ def run_deck(deck: str | Path, workdir: Path, variables: Mapping[str, object] | 
     (workdir / "wrapper.in").write_text("\n".join(lines) + "\n")
     cmd = [*mpi_prefix(nprocs), str(LIGGGHTS), "-in", "wrapper.in"]
     env = dict(os.environ, OMPI_MCA_rmaps_base_oversubscribe="1")
-    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, errors="replace",
-                          timeout=timeout, env=env)
-    out = proc.stdout + proc.stderr
-    (workdir / "run.out").write_text(out)
-    if check and proc.returncode != 0:
-        raise RunFailed(cmd, proc.returncode, out)
+    with open(workdir / "run.out", "w") as fh:   # the runner's process group: a timeout ends every rank
+        rc = run_process(cmd, workdir, fh, timeout=timeout, env=env)
+    out = (workdir / "run.out").read_text(errors="replace")
+    if check and rc != 0:
+        raise RunFailed(cmd, rc, out)
     return out
 
 

@@ -51,6 +51,19 @@ def _save(fig: plt.Figure, out: StrPath) -> Path:
     return path
 
 
+def add_paper_marks(ax: plt.Axes, mode: Literal["tensile", "compression"], reference: PaperTargets = PAPER) -> None:
+    """The paper's numbers on a stress (kPa) - strain (%) axis: tensile yield, maximum and
+    elongation, or the compression plateau."""
+    if mode == "tensile":
+        ax.axhline(reference.tensile_yield_stress / 1e3, **_REF, label="paper: yield 140 kPa")
+        ax.plot(reference.tensile_strain_at_max * 100, reference.tensile_max_stress / 1e3, "*", ms=12,
+                color="tab:red", label="paper: max 490 kPa at 3.0 %")
+        ax.axvline(reference.tensile_elongation * 100, color="tab:red", ls=":", lw=1.0,
+                   label="paper: elongation about 6 %")
+    else:
+        ax.axhline(reference.compression_plateau_stress / 1e3, **_REF, label="paper: plateau 550 kPa")
+
+
 def plot_stress_strain(
     strain: ArrayLike,
     stress: ArrayLike,
@@ -68,14 +81,8 @@ def plot_stress_strain(
     if yield_point is not None:
         ax.plot(yield_point.strain * 100, yield_point.stress / 1e3, "o", color="tab:blue", mfc="white",
                 label=f"yield {yield_point.stress / 1e3:.0f} kPa")
-    if reference is not None and mode == "tensile":
-        ax.axhline(reference.tensile_yield_stress / 1e3, **_REF, label="paper: yield 140 kPa")
-        ax.plot(reference.tensile_strain_at_max * 100, reference.tensile_max_stress / 1e3, "*", ms=12,
-                color="tab:red", label="paper: max 490 kPa at 3.0 %")
-        ax.axvline(reference.tensile_elongation * 100, color="tab:red", ls=":", lw=1.0,
-                   label="paper: elongation about 6 %")
-    elif reference is not None:
-        ax.axhline(reference.compression_plateau_stress / 1e3, **_REF, label="paper: plateau 550 kPa")
+    if reference is not None:
+        add_paper_marks(ax, mode, reference)
     ax.set_xlabel("strain (%)")
     ax.set_ylabel(f"{'tensile' if mode == 'tensile' else 'compressive'} engineering stress (kPa)")
     ax.set_title("Tensile test" if mode == "tensile" else "Uniaxial compression")
