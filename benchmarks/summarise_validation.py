@@ -44,6 +44,44 @@ def compression_row(name: str, t: dict[str, np.ndarray], wall: str) -> str:
             f"{100 * e.max():.0f} | {t['broken'][-1]:.0f} | {t['broken'][-1] / t['atoms'][0]:.3f} | {wall} |")
 
 
+def plate_work(t: dict[str, np.ndarray], speed: float) -> np.ndarray:
+    """Work of the two compression plates up to each row (trapezoid of (F_top + F_bottom) v dt)."""
+    p = (t["force_top"] + t["force_bottom"]) * speed
+    return np.concatenate([[0.0], np.cumsum(0.5 * (p[1:] + p[:-1]) * np.diff(t["time"]))])
+
+
+def hard_row(name: str, table: Path, t: dict[str, np.ndarray], ref: dict[str, np.ndarray] | None) -> str:
+    """Pass criteria of the hard cases: atoms kept, values finite, intact bonds never rising,
+    kinetic energy below the plates' work (compression tables), 2 ranks against 1."""
+    finite = all(np.all(np.isfinite(c)) for c in t.values())
+    kept = f"{t['atoms'][-1]:.0f} of {t['atoms'][0]:.0f}"
+    mono = bool(np.all(np.diff(t["intact"]) <= 0))
+    energy = "-"
+    if "ke" in t and "force_top" in t:
+        man = json.loads((table.parent / "manifest.json").read_text())
+        w = plate_work(t, float(man["parameters"]["plate_speed"]))
+        e = t["ke"] + t["erot"]
+        ok = w > 0
+        energy = f"{(e[ok] / w[ok]).max():.2f}" if ok.any() else "-"
+    if "stress" in t:
+        smax, emax = q.max_stress(t["strain"], t["stress"])
+        peak = f"{smax:.3g} at {100 * emax:.1f} %"
+    else:
+        peak = f"porosity {t['porosity'][-1]:.3f}" if "porosity" in t else "-"
+    agree = "-"
+    if ref is not None and "stress" in t:
+        n = min(len(t["stress"]), len(ref["stress"]))
+        rs = q.max_stress(ref["strain"][:n], ref["stress"][:n])[0]
+        ts = q.max_stress(t["strain"][:n], t["stress"][:n])[0]
+        rb, tb = ref["broken"][n - 1], t["broken"][n - 1]
+        agree = f"max stress {ts / rs - 1:+.1%}, broken {tb:.0f} vs {rb:.0f} ({(tb - rb) / max(rb, 1):+.1%})"
+    return (f"| {name} | {kept} | {'yes' if finite else 'NO'} | {'yes' if mono else 'NO'} | {energy} | {peak} | "
+            f"{t['broken'][-1]:.0f} | {agree} |")
+
+
+TABLES = ("tensile.txt", "compression.txt", "bed_compression.txt")
+
+
 def wall_time(run: Path) -> str:
     done = run / "done.json"
     if done.exists():
@@ -76,6 +114,19 @@ def main() -> None:
     print("|---|---|---|---|---|---|---|---|")
     print("| paper | 1268 | 5.27 | 5.5e5 | 40 | few | small | - |")
     print("\n".join(comp))
+    hard = []
+    for run in sorted(p for p in args.results.iterdir() if p.is_dir() and p.name.startswith("hard_")):
+        table = next((run / n for n in TABLES if (run / n).exists()), None)
+        if table is None:
+            continue
+        ref_dir = args.results / run.name.removesuffix("_np2") if run.name.endswith("_np2") else None
+        ref = read_table(ref_dir / table.name) if ref_dir is not None and (ref_dir / table.name).exists() else None
+        hard.append(hard_row(run.name, table, read_table(table), ref))
+    print("\n## Hard cases (full scale)\n")
+    print("| run | atoms kept | all finite | intact bonds never rise | max (KE + E_rot) / plate work | max stress (Pa) "
+          "| broken bonds | 2 ranks against 1 |")
+    print("|---|---|---|---|---|---|---|---|")
+    print("\n".join(hard))
 
 
 if __name__ == "__main__":

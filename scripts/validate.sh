@@ -38,6 +38,13 @@ for n in 5 7; do
 done
 run hard_tensile_paper_dtcrit tensile scale=paper kt_ratio=0.1 dt_factor=0.171 strain_max=0.05   # 0.999 x the damped limit 0.3 exp(-2.6 x 0.215)
 run hard_tensile_paper_10x    tensile scale=paper kt_ratio=0.1 pull_speed=1.0 strain_max=0.05
+# the same specimen on 1 and 2 ranks (bonded clusters crossing the processor boundary)
+run hard_tensile_paper        tensile scale=paper kt_ratio=0.1 strain_max=0.05
+NP=2 run hard_tensile_paper_np2 tensile scale=paper kt_ratio=0.1 strain_max=0.05
+# a fast impact: the paper's compression sphere between plates closing at 20 m/s (many
+# bonds break at once), on 1 and 2 ranks
+run hard_impact_paper         compression scale=paper kt_ratio=0.1 plate_speed=10 dump_strains=
+NP=2 run hard_impact_paper_np2 compression scale=paper kt_ratio=0.1 plate_speed=10 dump_strains=
 # Figure 11 at the reduced scale: final porosity against load at 35, 37, 39 C from one
 # settled bed (BED=dir of a finished bed_generation run to reuse one, e.g. the demo's).
 if [ -z "${ONLY:-}" ] || [[ fig11 =~ $ONLY ]]; then
@@ -50,6 +57,12 @@ if [ -z "${ONLY:-}" ] || [[ fig11 =~ $ONLY ]]; then
     --vary temperature=35,37,39 --vary load=0.5,1.4,2.8 --np 1 --jobs 2 --timeout 20000 || echo "[validate] fig11: some runs FAILED"
   [ "$BED" = "$FIG/bed_generation" ] || { rm -rf "$FIG/bed_generation"; ln -s "$(realpath "$BED")" "$FIG/bed_generation"; }
   $PY -m spdem.scenes report "$FIG" --out "$FIG/report"
+fi
+# the softest set (39 C, f = 0.015) under the largest of the paper's loads (4.7 kPa) on a whole
+# bed (the Figure 11 bed, or BED=dir)
+BEDH=${BED:-$OUT/fig11_reduced/bed_generation}
+if [ -f "$BEDH/done.json" ]; then
+  run hard_bed_39C_4.7kPa bed_compression "bed=$(realpath "$BEDH")" temperature=39 load=4.7 max_time=0.3
 fi
 $PY benchmarks/summarise_validation.py "$OUT" > "$OUT/summary.md"
 cat "$OUT/summary.md"

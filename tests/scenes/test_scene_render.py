@@ -150,6 +150,40 @@ def test_bed_compression_load_and_no_load(bed_dir, tmp_path):
     assert ctx["dt2"] == pytest.approx(ctx["dt"] / math.sqrt(0.12))
 
 
+def test_bed_compression_ramps_from_the_beds_own_set(tmp_path):
+    """A bed settled at a softened set: no ramp when the load's temperature is the bed's,
+    else ln f goes linearly from the bed's factor to the target's."""
+    bed35 = tmp_path / "bed35"
+    render("bed_generation", {"temperature": 35}, bed35)
+    same, ctx = render_text("bed_compression", {"bed": str(bed35), "temperature": 35}, tmp_path / "a")
+    assert ctx["nramp"] == 0 and ctx["dt"] == pytest.approx(ctx["dt2"])
+    assert has(same, r"^variable\s+Tfactor equal 0\.12$")
+    softer, ctx39 = render_text("bed_compression", {"bed": str(bed35), "temperature": 39}, tmp_path / "b")
+    f39 = P.temperature_factor(39)[0]
+    m = re.search(r"Tfactor equal \(step<v_nramp\)\*exp\(([-\d.e+]+)\+\(([-\d.e+]+)\)\*step/v_nramp\)",
+                  "\n".join(commands(softer)))
+    assert m and float(m.group(1)) == pytest.approx(math.log(0.12), rel=1e-5)
+    assert float(m.group(1)) + float(m.group(2)) == pytest.approx(math.log(f39), rel=1e-5)
+    # the ramp runs at the stiffer of the two sets (the bed's 0.12), the load at 39 C's
+    assert ctx39["dt"] == pytest.approx(P.choose_timestep(ctx39["mat"], 0.12, 0.1, None, zeta=ctx39["zeta"]))
+    assert ctx39["dt2"] > ctx39["dt"]
+
+
+def test_packing_friction_only_while_packing(tmp_path):
+    text, ctx = render_text("agglomerate", {"pack_friction": 1.0, "pack_rotation": True}, tmp_path / "a")
+    cmds = commands(text)
+    fr = [i for i, c in enumerate(cmds) if c.startswith("fix m5 ")]
+    integr = [i for i, c in enumerate(cmds) if c.startswith("fix") and " integr " in f" {c} "]
+    bond = [i for i, c in enumerate(cmds) if c.startswith("pair_style") and "bondFormUntil ${sform}" in c][0]
+    pack = [i for i, c in enumerate(cmds) if c.startswith("fix") and "compact" in c.split()[:2]][0]
+    assert len(fr) == 3 and cmds[fr[1]].endswith(" 1") and fr[1] < pack     # mu = 1 while packing
+    assert fr[2] < bond and cmds[fr[2]].endswith(f" {ctx['mat'].mu:g}")     # the material's mu from bonding on
+    assert cmds[integr[0]].endswith("nve/sphere") and integr[0] < pack
+    assert any("omegax 0.0" in c for c in cmds[pack:bond])
+    plain, _ = render_text("agglomerate", {}, tmp_path / "b")
+    assert sum(c.startswith("fix m5 ") for c in commands(plain)) == 1 and not has(plain, r"omegax")
+
+
 def test_everything_on_adds_gravity_walls_dumps():
     t, _ = render_text("tensile", {"effects_all": True})
     assert has(t, r"\bgravity\b") and has(t, r"wall/gran .* xplane") and has(t, r"^dump\s+frames all custom 100 ")

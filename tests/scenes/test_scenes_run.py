@@ -61,6 +61,22 @@ def test_agglomerate_packing_and_coordination(agglomerate):
     assert sf.header["bond_gap"] == pytest.approx(0.001)
 
 
+def test_friction_while_packing_gives_a_looser_agglomerate(agglomerate, tmp_path):
+    """Frictional packing (mu 0.5, translation only) jams before random close packing:
+    measured on the 7.5 mm reduced sphere, core 0.51 against 0.65, coordination 3.6 against 5.6."""
+    dense, loose = tmp_path / "dense", tmp_path / "loose"
+    render("agglomerate", {"radius": 7.5e-3}, dense)
+    render("agglomerate", {"radius": 7.5e-3, "pack_friction": 0.5}, loose)
+    run(dense)
+    out = run(loose)
+    md, ml = measure_agglomerate(dense), measure_agglomerate(loose)
+    assert md["n"] == ml["n"] == 158
+    assert ml["core_packing_fraction"] < md["core_packing_fraction"] - 0.07, (md, ml)
+    assert ml["coordination"] < md["coordination"] - 1.0, (md, ml)
+    assert ml["support_radius"] > md["support_radius"]
+    assert words(out, "RELAXED")["broken"] == 0          # still holds together
+
+
 # ------------------------------------------------------------------ tensile
 @pytest.fixture(scope="module")
 def short_cylinder(liggghts, tmp_path_factory) -> Path:

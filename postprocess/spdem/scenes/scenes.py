@@ -264,6 +264,9 @@ class Agglomerate(Scene):
         "check_time": Param(1e-3, "interval of the rest check (s)", positive=True),
         "max_time": Param(0.1, "longest packing time (s)", positive=True),
         "relax_time": Param(2e-3, "run of the free bonded agglomerate after bonding (s)", nonneg=True),
+        "pack_friction": Param(None, "sliding friction between sub-particles while packing (default: the material's mu); "
+                                     "a high value with pack_rotation gives a looser, uniform packing", nonneg=True),
+        "pack_rotation": Param(False, "sub-particles rotate while packing (fix nve/sphere; default translation only)", "bool"),
     }
 
     def context(self, v, rundir=None):
@@ -299,11 +302,15 @@ class Agglomerate(Scene):
             max_checks=max(1, int(math.ceil(v["max_time"] / v["check_time"]))),
             relax_steps=_steps(v["relax_time"], dt) if v["relax_time"] > 0 else 0,
             bond_gap=_gap(v), template_out="agglomerate.txt",
+            pack_friction=mat.mu if v["pack_friction"] is None else v["pack_friction"],
+            pack_rotation=v["pack_rotation"],
         )
         ctx["effects"] = OrderedDict([
             ("gravity", "none"),
             ("packing", f"body force {g(v['compaction_accel'])} m/s2 towards the {'centre' if shape == 'sphere' else 'axis'} "
-                        f"+ drag (fix viscous, {g(v['drag_time'])} s), removed before bonding"),
+                        f"+ drag (fix viscous, {g(v['drag_time'])} s), removed before bonding; friction {g(ctx['pack_friction'])}"
+                        + (f" (the material's {g(mat.mu)} from bonding on)" if ctx["pack_friction"] != mat.mu else "")
+                        + ("; rotation on" if v["pack_rotation"] else "; translation only")),
             ("walls", "two end planes (x = 0, L) while packing" if shape == "cylinder" else "none"),
             ("bonds", f"formed once at the end of packing, gap {g(ctx['bond_gap'])}, stress-free rest lengths; "
                       "bond rolling/twisting springs"),
@@ -605,12 +612,16 @@ class BedCompression(Scene):
                 raise SceneError(k, f"{v[k]!r} differs from the bed's {bp.get(k)!r} ({man}); the bed fixes it")
         bctx = bm["context"]
         f_t = ctx["factor"]
+        # the ramp starts from the set the bed was settled at (30 C, f = 1, unless the bed
+        # scene was given a temperature); none when the bed already has the target's set
+        f_b = float(bctx.get("factor", 1.0))
         z = ctx["zeta"]
-        dt1 = P.choose_timestep(mat, 1.0, v["dt_factor"], v["timestep"], zeta=z)
+        f_hi = max(f_b, f_t)
+        dt1 = P.choose_timestep(mat, f_hi, v["dt_factor"], v["timestep"], zeta=z)
         dt2 = P.choose_timestep(mat, f_t, v["dt_factor"], v["timestep"], zeta=z) if v["dt_follows_factor"] else dt1
         ctx["dt"], ctx["dt2"] = dt1, dt2
-        ctx["dt_crit"] = P.dt_limit(mat, 1.0, z)
-        nramp = _steps(v["ramp_time"], dt1)
+        ctx["dt_crit"] = P.dt_limit(mat, f_hi, z)
+        nramp = 0 if math.isclose(f_b, f_t, rel_tol=1e-9) else _steps(v["ramp_time"], dt1)
         window = v["steady_window"]
         check_time = window / 4.0
         check = _steps(check_time, dt2)
@@ -628,7 +639,7 @@ class BedCompression(Scene):
             bed_dir=str(bed), bed_restart=bed_restart, r_agg=bctx["r_agg"], n_agg=bctx["n_agg"], cyl_radius=rc,
             a_cyl=bctx["a_cyl"], v_agg=bctx["v_agg"], cells=bctx["cells"], box=bctx["box"], ntypes=2,
             gravity=bctx["gravity"], bond_gap=bctx["bond_gap"], load=v["load"], force=force,
-            nramp=nramp, ln_factor=math.log(f_t), vel_max=v["vel_max"], kp=v["kp"], plate_gap=v["plate_gap"],
+            nramp=nramp, ln_factor=math.log(f_t), ln_factor0=math.log(f_b), factor0=f_b, bed_temperature=bp.get("temperature", 30.0), vel_max=v["vel_max"], kp=v["kp"], plate_gap=v["plate_gap"],
             check_steps=check, window_checks=4, steady_tol=v["steady_tol"],
             min_checks=int(math.ceil(v["min_time"] / (check * dt2))),
             max_checks=max(1, int(math.ceil(v["max_time"] / (check * dt2)))),
@@ -641,8 +652,9 @@ class BedCompression(Scene):
         ctx["effects"] = OrderedDict([
             ("gravity", f"{g(bctx['gravity'])} m/s2 along -z"),
             ("bonds", "from the bed's restart (no new bonds); rolling/twisting springs"),
-            ("temperature", f"factor ramped from 1 to {g(f_t)} over {nramp} steps ({g(v['ramp_time'])} s), ln f linear in time "
-                            f"(= linear in T), then held; time step {g(dt1)} s in the ramp, {g(dt2)} s after"),
+            ("temperature", (f"factor ramped from the bed's {g(f_b)} to {g(f_t)} over {nramp} steps ({g(v['ramp_time'])} s), ln f linear in time "
+                             f"(= linear in T), then held; time step {g(dt1)} s in the ramp, {g(dt2)} s after") if nramp else
+                            f"factor {g(f_t)} throughout (the bed was settled at this temperature's set: no ramp); time step {g(dt2)} s"),
             ("walls", "cylinder and bottom (primitives); stiffness and friction at the target temperature's factor"),
             ("loading", (f"plate (plate.stl) held at {g(force)} N = {g(v['load'])} kPa by fix mesh/surface/stress/servo "
                          f"(vel_max {g(v['vel_max'])} m/s, kp {g(v['kp'])})") if v["load"] > 0 else "none (load 0: no plate, no servo)"),
