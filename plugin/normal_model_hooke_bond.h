@@ -8,6 +8,8 @@
                                   until the elastic tension K_N (r - d0) > R_NB
                      tangential:  Cundall-Strack spring K_T, limit mu F_N + R_TB;
                                   beyond it the bond breaks and F_T = mu F_N
+                                  (bondShearYield on: the bond slips back to
+                                  F_T = mu F_N and holds; only tension breaks it)
                      rotation:    rolling and twisting springs (bond resistance)
      unbonded pair   Hooke spring-dashpot without tension, Coulomb friction mu F_N
 
@@ -66,7 +68,7 @@ namespace ContactModels
       k_n(NULL), k_t(NULL), gamma_n(NULL), gamma_t(NULL), coeff_frict(NULL),
       strength_n(NULL), strength_t(NULL),
       tangential_damping(true), absolute_damping(false), damping_follows_factor(true),
-      bond_reference_formation(false), healing(false),
+      bond_reference_formation(false), healing(false), shear_yield(false),
       factor_setting(1.0), bond_form_until_setting(0.0), bond_gap_setting(0.0),
       roll_factor_setting(0.25), twist_factor_setting(0.5), max_overlap_setting(0.5),
       factor(1.0), factor_var(-1), bond_form_until(0), bond_gap(0.0),
@@ -97,6 +99,7 @@ namespace ContactModels
       settings.registerOnOff("dampingFollowsTemperature", damping_follows_factor, true);
       settings.registerOnOff("bondReferenceFormation", bond_reference_formation, false);
       settings.registerOnOff("bondHealing", healing, false);
+      settings.registerOnOff("bondShearYield", shear_yield, false);
       // the numbers are registered so that the parser accepts them; they are read
       // strictly (and temperatureFactor may name a variable) in postSettings
       settings.registerDoubleSetting("temperatureFactor", factor_setting, 1.0);
@@ -458,8 +461,12 @@ namespace ContactModels
         const double Fn_el = kn * (hist[h_length] - r);   // > 0 compression, < 0 tension
         const double RNB = F * strength_n[itype][jtype];
         const double RTB = F * strength_t[itype][jtype];
+        bool slip = false;
         if (-Fn_el > RNB) state = BROKEN_TENSION;                 // eq. 4: tension beyond R_NB
-        else if (Ft_el > mu * Fn_el + RTB) state = BROKEN_SHEAR;  // eq. 5: beyond mu F_N + R_TB
+        else if (Ft_el > mu * Fn_el + RTB) {                      // eq. 5: beyond mu F_N + R_TB
+          if (shear_yield) slip = true;                           // F_T = mu F_N, the bond holds
+          else state = BROKEN_SHEAR;
+        }
         if (state != BONDED) {
           if (update_state) {
             hist[h_state] = state;
@@ -473,7 +480,14 @@ namespace ContactModels
           }
         } else {
           Fn = Fn_el - gamman * vn;
-          Ft0 -= gammat * vt0; Ft1 -= gammat * vt1; Ft2 -= gammat * vt2;
+          if (slip) {
+            // eq. 5 read literally: the bonded pair slips back to F_T = mu F_N (none in tension)
+            const double ratio = Fn_el > 0.0 ? mu * Fn_el / Ft_el : 0.0;
+            Ft0 *= ratio; Ft1 *= ratio; Ft2 *= ratio;
+            if (update_springs && kt > 0.0) { shear[0] = -Ft0 / kt; shear[1] = -Ft1 / kt; shear[2] = -Ft2 / kt; }
+          } else {
+            Ft0 -= gammat * vt0; Ft1 -= gammat * vt1; Ft2 -= gammat * vt2;
+          }
           if (update_state) {
             pass.intact[i] += 1.0;
             if (j < pass.nlocal) pass.intact[j] += 1.0;
@@ -538,7 +552,7 @@ namespace ContactModels
     // coefficients (per type pair)
     double **k_n, **k_t, **gamma_n, **gamma_t, **coeff_frict, **strength_n, **strength_t;
     // on/off settings
-    bool tangential_damping, absolute_damping, damping_follows_factor, bond_reference_formation, healing;
+    bool tangential_damping, absolute_damping, damping_follows_factor, bond_reference_formation, healing, shear_yield;
     // raw numeric settings (parsed again strictly in postSettings)
     double factor_setting, bond_form_until_setting, bond_gap_setting;
     double roll_factor_setting, twist_factor_setting, max_overlap_setting;

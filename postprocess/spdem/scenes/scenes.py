@@ -105,6 +105,8 @@ COMMON: dict[str, Param] = {
     "dt_factor": Param(0.1, "time step / sqrt(m_min/k_max) (the model refuses > 0.3 exp(-2.6 zeta): 0.17 with restitution 0.5, 0.12 with 0.3)", positive=True),
     "timestep": Param(None, "explicit time step (s), checked against the stability limit", positive=True, unit="s"),
     "bond_gap": Param(None, "bonds form where distance <= (1 + bond_gap)(r_i + r_j) (default: from the template, else 0.001: touching within 0.1 % of r_i + r_j)", nonneg=True),
+    "shear_yield": Param(False, "bonds slip back to F_T = mu F_N beyond the shear limit (eq. 5 read literally) and break "
+                                "only in tension; default off: they break in shear too (bondShearYield)", "bool"),
     "rolling_factor": Param(0.25, "bond rolling stiffness K_N a^2 x this", nonneg=True),
     "twisting_factor": Param(0.5, "bond twisting stiffness K_T a^2 x this", nonneg=True),
     "seed": Param(1, "random seed index (insertion positions, orientations)", "int", nonneg=True),
@@ -181,7 +183,7 @@ class Scene:
             scene=self.name, title=self.title, template=self.template, scale=v["scale"], mat=mat,
             factor=f, factor_source=fsrc, temperature=v["temperature"],
             restitution=v["restitution"], gamman=gamman, zeta=P.damping_ratio(v["restitution"]),
-            rolling_factor=v["rolling_factor"], twisting_factor=v["twisting_factor"],
+            rolling_factor=v["rolling_factor"], twisting_factor=v["twisting_factor"], shear_yield=v["shear_yield"],
             seeds=seeds(v["seed"]), skin=0.2 * mat.r_sub, wall_factor=1.0,
             extra=dict(gravity=False, walls=False), effects_all=v["effects_all"], processors="",
             dt_crit=P.dt_limit(mat, f, P.damping_ratio(v["restitution"])),
@@ -199,6 +201,8 @@ class Scene:
             ctx["effects"]["everything on"] = "comparison deck: + gravity, box walls, dump and thermo every 100 steps"
         ctx.setdefault("dump_every", 0)
         ctx.setdefault("restart_every", 0)
+        if v["shear_yield"] and "bonds" in ctx["effects"]:
+            ctx["effects"]["bonds"] += "; beyond mu F_N + R_TB a bond slips back to mu F_N and holds (bondShearYield): only tension breaks it"
         shown = OrderedDict()
         shown["scale"] = f"{ctx['scale']} (r_i {g(ctx['mat'].r_sub)} m, {g(ctx['mat'].sub_per_radius)} per agglomerate radius 5.5 mm)"
         shown["temperature"] = f"{g(v['temperature'])} C -> factor {g(ctx['factor'])} ({ctx['factor_source']})"
