@@ -24,17 +24,27 @@ run() {  # name scene params...
   $PY -m spdem.scenes render "$scene" --out "$OUT/$name" "${sets[@]}" --run --np "${NP:-1}" --timeout 20000 \
     || echo "[validate] $name FAILED (see $OUT/$name/run.out)"
 }
-run tensile_paper_kt2_7   tensile scale=paper strain_max=0.08
-run tensile_paper_kt0.1   tensile scale=paper kt_ratio=0.1 strain_max=0.08
+run tensile_paper_kt2_7   tensile scale=paper strain_max=0.08 shear_yield=0
+run tensile_paper_kt0.1   tensile scale=paper kt_ratio=0.1 strain_max=0.08 shear_yield=0
 for kt in 0.285714 0.1; do for rf in 0.25 0.02; do
   run "tensile_reduced_kt${kt}_rf${rf}" tensile kt_ratio=$kt rolling_factor=$rf twisting_factor=$rf strain_max=0.08
 done; done
-run compression_paper     compression scale=paper
-run compression_paper_kt0.1 compression scale=paper kt_ratio=0.1
+# compression with bonds that break in shear (the model's default, shear_yield=0) and with
+# eq. 5 read literally (the scenes' default: a bond slips back to mu F_N and holds)
+run compression_paper     compression scale=paper shear_yield=0
+run compression_paper_kt0.1 compression scale=paper kt_ratio=0.1 shear_yield=0
+run compression_paper_yield compression scale=paper kt_ratio=0.1
+# the same with a loose agglomerate (friction while packing: core 0.52 instead of 0.63)
+run agglomerate_paper_loose agglomerate scale=paper radius=0.0075 pack_friction=0.5
+run compression_paper_yield_loose compression scale=paper kt_ratio=0.1 template=$OUT/agglomerate_paper_loose/agglomerate.txt
+# the tensile test with the slip reading (the same as with shear breaks) and with a loose cylinder
+run tensile_paper_yield    tensile scale=paper kt_ratio=0.1 strain_max=0.08
+run agglomerate_cylinder_paper_loose agglomerate scale=paper shape=cylinder pack_friction=0.5
+run tensile_paper_yield_loose tensile scale=paper kt_ratio=0.1 strain_max=0.08 template=$OUT/agglomerate_cylinder_paper_loose/agglomerate.txt
 # resolution series (sub-particles per agglomerate radius 5, 7 and the paper's 10), K_T/K_N = 0.1
 for n in 5 7; do
   run "res${n}_tensile"     tensile sub_per_radius=$n kt_ratio=0.1 strain_max=0.06
-  run "res${n}_compression" compression sub_per_radius=$n kt_ratio=0.1
+  run "res${n}_compression" compression sub_per_radius=$n kt_ratio=0.1 shear_yield=0
 done
 run hard_tensile_paper_dtcrit tensile scale=paper kt_ratio=0.1 dt_factor=0.171 strain_max=0.05   # 0.999 x the damped limit 0.3 exp(-2.6 x 0.215)
 run hard_tensile_paper_10x    tensile scale=paper kt_ratio=0.1 pull_speed=1.0 strain_max=0.05

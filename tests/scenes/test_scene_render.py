@@ -169,6 +169,13 @@ def test_bed_compression_ramps_from_the_beds_own_set(tmp_path):
     assert ctx39["dt2"] > ctx39["dt"]
 
 
+def test_scenes_read_eq5_literally_unless_told(tmp_path):
+    on, _ = render_text("compression", {}, tmp_path / "a")
+    off, _ = render_text("compression", {"shear_yield": False}, tmp_path / "b")
+    assert has(on, r"^pair_style .*hooke/bond .*bondShearYield on") and "only tension breaks it" in on
+    assert not has(off, r"bondShearYield") and has(off, r"^pair_style .*hooke/bond")
+
+
 def test_packing_friction_only_while_packing(tmp_path):
     text, ctx = render_text("agglomerate", {"pack_friction": 1.0, "pack_rotation": True}, tmp_path / "a")
     cmds = commands(text)

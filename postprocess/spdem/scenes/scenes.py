@@ -105,8 +105,8 @@ COMMON: dict[str, Param] = {
     "dt_factor": Param(0.1, "time step / sqrt(m_min/k_max) (the model refuses > 0.3 exp(-2.6 zeta): 0.17 with restitution 0.5, 0.12 with 0.3)", positive=True),
     "timestep": Param(None, "explicit time step (s), checked against the stability limit", positive=True, unit="s"),
     "bond_gap": Param(None, "bonds form where distance <= (1 + bond_gap)(r_i + r_j) (default: from the template, else 0.001: touching within 0.1 % of r_i + r_j)", nonneg=True),
-    "shear_yield": Param(False, "bonds slip back to F_T = mu F_N beyond the shear limit (eq. 5 read literally) and break "
-                                "only in tension; default off: they break in shear too (bondShearYield)", "bool"),
+    "shear_yield": Param(True, "bonds slip back to F_T = mu F_N beyond the shear limit (eq. 5 read literally, bondShearYield) "
+                               "and break only in tension; false: they break in shear too (the model's default)", "bool"),
     "rolling_factor": Param(0.25, "bond rolling stiffness K_N a^2 x this", nonneg=True),
     "twisting_factor": Param(0.5, "bond twisting stiffness K_T a^2 x this", nonneg=True),
     "seed": Param(1, "random seed index (insertion positions, orientations)", "int", nonneg=True),
