@@ -45,6 +45,7 @@ run tensile_paper_yield_loose tensile scale=paper kt_ratio=0.1 strain_max=0.08 t
 for n in 5 7; do
   run "res${n}_tensile"     tensile sub_per_radius=$n kt_ratio=0.1 strain_max=0.06
   run "res${n}_compression" compression sub_per_radius=$n kt_ratio=0.1 shear_yield=0
+  run "res${n}_compression_yield" compression sub_per_radius=$n kt_ratio=0.1
 done
 run hard_tensile_paper_dtcrit tensile scale=paper kt_ratio=0.1 dt_factor=0.171 strain_max=0.05   # 0.999 x the damped limit 0.3 exp(-2.6 x 0.215)
 run hard_tensile_paper_10x    tensile scale=paper kt_ratio=0.1 pull_speed=1.0 strain_max=0.05
