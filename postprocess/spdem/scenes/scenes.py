@@ -269,7 +269,7 @@ class Agglomerate(Scene):
         "max_time": Param(0.1, "longest packing time (s)", positive=True),
         "relax_time": Param(2e-3, "run of the free bonded agglomerate after bonding (s)", nonneg=True),
         "pack_friction": Param(None, "sliding friction between sub-particles while packing (default: the material's mu); "
-                                     "a high value with pack_rotation gives a looser, uniform packing", nonneg=True),
+                                     "friction jams the packing looser (0.5: core 0.52 instead of 0.63, 0.60 with rotation)", nonneg=True),
         "pack_rotation": Param(False, "sub-particles rotate while packing (fix nve/sphere; default translation only)", "bool"),
     }
 
