@@ -482,9 +482,7 @@ namespace ContactModels
           Fn = Fn_el - gamman * vn;
           if (slip) {
             // eq. 5 read literally: the bonded pair slips back to F_T = mu F_N (none in tension)
-            const double ratio = Fn_el > 0.0 ? mu * Fn_el / Ft_el : 0.0;
-            Ft0 *= ratio; Ft1 *= ratio; Ft2 *= ratio;
-            if (update_springs && kt > 0.0) { shear[0] = -Ft0 / kt; shear[1] = -Ft1 / kt; shear[2] = -Ft2 / kt; }
+            slide_to(Fn_el > 0.0 ? mu * Fn_el : 0.0, Ft_el, kt, update_springs, shear, Ft0, Ft1, Ft2);
           } else {
             Ft0 -= gammat * vt0; Ft1 -= gammat * vt1; Ft2 -= gammat * vt2;
           }
@@ -501,9 +499,7 @@ namespace ContactModels
         if (Fn < 0.0) Fn = 0.0;
         const double limit = mu * Fn;
         if (Ft_el > limit) {
-          const double ratio = Ft_el > 0.0 ? limit / Ft_el : 0.0;
-          Ft0 *= ratio; Ft1 *= ratio; Ft2 *= ratio;
-          if (update_springs && kt > 0.0) { shear[0] = -Ft0 / kt; shear[1] = -Ft1 / kt; shear[2] = -Ft2 / kt; }
+          slide_to(limit, Ft_el, kt, update_springs, shear, Ft0, Ft1, Ft2);
         } else {
           Ft0 -= gammat * vt0; Ft1 -= gammat * vt1; Ft2 -= gammat * vt2;
         }
@@ -516,6 +512,16 @@ namespace ContactModels
       const double t0 = en1 * Ft2 - en2 * Ft1, t1 = en2 * Ft0 - en0 * Ft2, t2 = en0 * Ft1 - en1 * Ft0;
       fi.delta_torque[0] -= cri * t0; fi.delta_torque[1] -= cri * t1; fi.delta_torque[2] -= cri * t2;
       fj.delta_torque[0] -= crj * t0; fj.delta_torque[1] -= crj * t1; fj.delta_torque[2] -= crj * t2;
+    }
+
+    // Sliding: the elastic tangential force (magnitude Ft_el) scaled back to `limit` and
+    // the spring reset to match (Coulomb for unbonded pairs, eq. 5's slip for bonds).
+    static inline void slide_to(double limit, double Ft_el, double kt, bool update_springs, double *shear,
+                                double & Ft0, double & Ft1, double & Ft2)
+    {
+      const double ratio = Ft_el > 0.0 ? limit / Ft_el : 0.0;
+      Ft0 *= ratio; Ft1 *= ratio; Ft2 *= ratio;
+      if (update_springs && kt > 0.0) { shear[0] = -Ft0 / kt; shear[1] = -Ft1 / kt; shear[2] = -Ft2 / kt; }
     }
 
     // Bond resistance to relative rotation: rolling (tangent plane) and twisting
