@@ -52,7 +52,8 @@ def plate_work(t: dict[str, np.ndarray], speed: float) -> np.ndarray:
 
 def hard_row(name: str, table: Path, t: dict[str, np.ndarray], ref: dict[str, np.ndarray] | None) -> str:
     """Pass criteria of the hard cases: atoms kept, values finite, intact bonds never rising,
-    kinetic energy below the plates' work (compression tables), 2 ranks against 1."""
+    kinetic energy below the plates' work (compression tables), 2 ranks or a resumed run
+    against the plain 1-rank run."""
     finite = all(np.all(np.isfinite(c)) for c in t.values())
     kept = f"{t['atoms'][-1]:.0f} of {t['atoms'][0]:.0f}"
     mono = bool(np.all(np.diff(t["intact"]) <= 0))
@@ -75,6 +76,10 @@ def hard_row(name: str, table: Path, t: dict[str, np.ndarray], ref: dict[str, np
         ts = q.max_stress(t["strain"][:n], t["stress"][:n])[0]
         rb, tb = ref["broken"][n - 1], t["broken"][n - 1]
         agree = f"max stress {ts / rs - 1:+.1%}, broken {tb:.0f} vs {rb:.0f} ({(tb - rb) / max(rb, 1):+.1%})"
+    elif ref is not None and "porosity" in t:
+        dp = t["porosity"][-1] - ref["porosity"][-1]
+        agree = (f"final porosity {t['porosity'][-1]:.4f} vs {ref['porosity'][-1]:.4f} ({dp:+.4f}), "
+                 f"broken {t['broken'][-1]:.0f} vs {ref['broken'][-1]:.0f}")
     return (f"| {name} | {kept} | {'yes' if finite else 'NO'} | {'yes' if mono else 'NO'} | {energy} | {peak} | "
             f"{t['broken'][-1]:.0f} | {agree} |")
 
@@ -119,12 +124,14 @@ def main() -> None:
         table = next((run / n for n in TABLES if (run / n).exists()), None)
         if table is None:
             continue
-        ref_dir = args.results / run.name.removesuffix("_np2") if run.name.endswith("_np2") else None
+        # a run on 2 ranks (_np2) or interrupted and resumed (_restart) against its plain twin
+        base = next((run.name.removesuffix(x) for x in ("_np2", "_restart") if run.name.endswith(x)), None)
+        ref_dir = args.results / base if base else None
         ref = read_table(ref_dir / table.name) if ref_dir is not None and (ref_dir / table.name).exists() else None
         hard.append(hard_row(run.name, table, read_table(table), ref))
     print("\n## Hard cases (full scale)\n")
     print("| run | atoms kept | all finite | intact bonds never rise | max (KE + E_rot) / plate work | max stress (Pa) "
-          "| broken bonds | 2 ranks against 1 |")
+          "| broken bonds | against the same run on 1 rank, uninterrupted |")
     print("|---|---|---|---|---|---|---|---|")
     print("\n".join(hard))
 

@@ -8,6 +8,7 @@
 #   5. Figure 11 (final porosity against load, 35/37/39 C) at the reduced scale
 #   4. hard cases at full scale: the paper-scale tensile at the stability limit and at
 #      ten times the pulling speed
+#   6. PAPER_BED=1: the paper-scale bed to rest and one load (hours)
 # Results: results/validate/<case>/ (run directories) and results/validate/summary.md.
 # Each run directory is resumable: a finished run is skipped on the next call.
 set -euo pipefail
@@ -41,6 +42,12 @@ run compression_paper_yield_loose compression scale=paper kt_ratio=0.1 template=
 run tensile_paper_yield    tensile scale=paper kt_ratio=0.1 strain_max=0.08
 run agglomerate_cylinder_paper_loose agglomerate scale=paper shape=cylinder pack_friction=0.5
 run tensile_paper_yield_loose tensile scale=paper kt_ratio=0.1 strain_max=0.08 template=$OUT/agglomerate_cylinder_paper_loose/agglomerate.txt
+# the tensile yield: explanations tested (docs/validation.md, tensile): the loose cylinder with
+# bonds across a gap that gives the paper's coordination (5.21), slip with stiffer K_T, damping
+run tensile_paper_yield_loose_z526 tensile scale=paper kt_ratio=0.1 strain_max=0.1 bond_gap=0.105 template=$OUT/agglomerate_cylinder_paper_loose/agglomerate.txt
+for kt in 0.285714 0.6 1.0; do run "tensile_reduced_slip_kt$kt" tensile kt_ratio=$kt strain_max=0.1; done
+run tensile_reduced_e0.1 tensile kt_ratio=0.1 restitution=0.1 dt_factor=0.05 strain_max=0.1
+run tensile_reduced_e0.9 tensile kt_ratio=0.1 restitution=0.9 strain_max=0.1
 # resolution series (sub-particles per agglomerate radius 5, 7 and the paper's 10), K_T/K_N = 0.1
 for n in 5 7; do
   run "res${n}_tensile"     tensile sub_per_radius=$n kt_ratio=0.1 strain_max=0.06
@@ -73,7 +80,24 @@ fi
 # bed (the Figure 11 bed, or BED=dir)
 BEDH=${BED:-$OUT/fig11_reduced/bed_generation}
 if [ -f "$BEDH/done.json" ]; then
-  run hard_bed_39C_4.7kPa bed_compression "bed=$(realpath "$BEDH")" temperature=39 load=4.7 max_time=0.3
+  HB=("bed=$(realpath "$BEDH")" temperature=39 load=4.7 max_time=0.3)
+  run hard_bed_39C_4.7kPa bed_compression "${HB[@]}"
+  NP=2 run hard_bed_39C_4.7kPa_np2 bed_compression "${HB[@]}"
+  # a restart in the middle of the loaded run: the same case stopped by the runner's timeout
+  # (RESTART_AFTER s; restart files every 0.02 s of load), then resumed on 2 ranks
+  R=$OUT/hard_bed_39C_4.7kPa_restart
+  if [ ! -f "$R/done.json" ] && { [ -z "${ONLY:-}" ] || [[ ${R##*/} =~ $ONLY ]]; }; then
+    sets=(); for p in "${HB[@]}"; do sets+=(--set "$p"); done
+    [ -d "$R" ] || $PY -m spdem.scenes render bed_compression --out "$R" "${sets[@]}" --run --timeout "${RESTART_AFTER:-240}" || true
+    $PY -m spdem.scenes run "$R" --np 2 --timeout 20000 || echo "[validate] ${R##*/} FAILED"
+    [ -f "$R/log.resume1.liggghts" ] || echo "[validate] ${R##*/}: finished before the timeout, nothing was resumed: lower RESTART_AFTER"
+  fi
+fi
+# the paper-scale bed (68,000 sub-particles) settled, then one load at 35 C: hours on 2 cores,
+# so only with PAPER_BED=1 (docs/validation.md bed section, docs/performance.md)
+if [ -n "${PAPER_BED:-}" ]; then
+  NP=2 run bed_paper bed_generation scale=paper
+  [ -f "$OUT/bed_paper/done.json" ] && NP=2 run bed_paper_35C_1.4kPa bed_compression scale=paper "bed=$(realpath "$OUT/bed_paper")" temperature=35 load=1.4
 fi
 $PY benchmarks/summarise_validation.py "$OUT" > "$OUT/summary.md"
 cat "$OUT/summary.md"
