@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Several stress-strain curves (scene tables) on one plot, with the paper's marks.
+"""Several stress-strain curves (scene tables) on one plot, with the paper's marks; or, with
+--mode bed, porosity against time of several bed tables (bed.txt, bed_compression.txt).
 
 Usage:
   benchmarks/plot_curves.py --mode compression --out docs/validation/compression.png \\
@@ -8,6 +9,8 @@ Usage:
 
 Each curve is LABEL=TABLE, TABLE a `tensile.txt` or `compression.txt` written by the
 scene decks (columns strain, stress, broken). A second panel shows the broken bonds.
+  benchmarks/plot_curves.py --mode bed --out docs/validation/bed_resolution.png \\
+      "5 per radius=results/demo3/runs/bed_generation/bed.txt" ...
 """
 from __future__ import annotations
 
@@ -19,23 +22,29 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from spdem.plots import add_paper_marks  # noqa: E402
+from spdem.plots import add_paper_marks, plot_porosity_vs_time  # noqa: E402
 from spdem.scenes.analysis import read_table  # noqa: E402
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--mode", choices=["tensile", "compression"], required=True)
+    ap.add_argument("--mode", choices=["tensile", "compression", "bed"], required=True)
     ap.add_argument("--out", type=Path, required=True)
     ap.add_argument("--title", default=None)
     ap.add_argument("curves", nargs="+", metavar="LABEL=TABLE")
     args = ap.parse_args(argv)
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.2))
+    curves = []
     for item in args.curves:
         label, _, path = item.partition("=")
         if not path:
             ap.error(f"curve {item!r}: expected LABEL=TABLE")
-        t = read_table(Path(path))
+        curves.append((label, read_table(Path(path))))
+    if args.mode == "bed":
+        series = {label: (t["time"], t["porosity"]) for label, t in curves}
+        print(f"wrote {plot_porosity_vs_time(series, args.out, title=args.title or 'Bed porosity (eq. 6)')}")
+        return 0
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.2))
+    for label, t in curves:
         ax.plot(100 * t["strain"], t["stress"] / 1e3, lw=1.2, label=label)
         bx.plot(100 * t["strain"], t["broken"] / t["atoms"][0], lw=1.2, label=label)
     add_paper_marks(ax, args.mode)

@@ -191,6 +191,20 @@ def test_packing_friction_only_while_packing(tmp_path):
     assert sum(c.startswith("fix m5 ") for c in commands(plain)) == 1 and not has(plain, r"omegax")
 
 
+def test_settling_friction_only_until_the_final_rest_check(tmp_path):
+    for drag in (0.02, 0.0):
+        text, ctx = render_text("bed_generation", {"settle_friction": 0.5, "drag_time": drag}, tmp_path / f"d{drag}")
+        cmds = commands(text)
+        fr = [i for i, c in enumerate(cmds) if c.startswith("fix m5 ")]
+        final = [i for i, c in enumerate(cmds) if c.split()[:2] == ["label", "settle_loop"]][0]
+        assert len(fr) == 3 and cmds[fr[1]].endswith(" 0.5") and fr[1] < final
+        assert fr[2] < final and cmds[fr[2]].endswith(f" {ctx['mat'].mu:g}")   # the material's mu at rest
+        aid = [i for i, c in enumerate(cmds) if c.split()[:2] in (["label", "drag_loop"], ["label", "aided_loop"])]
+        assert len(aid) == 1 and fr[1] < aid[0] < fr[2]
+    plain, _ = render_text("bed_generation", {}, tmp_path / "plain")
+    assert sum(c.startswith("fix m5 ") for c in commands(plain)) == 1 and "FRICTION_RESTORED" not in plain
+
+
 def test_everything_on_adds_gravity_walls_dumps():
     t, _ = render_text("tensile", {"effects_all": True})
     assert has(t, r"\bgravity\b") and has(t, r"wall/gran .* xplane") and has(t, r"^dump\s+frames all custom 100 ")

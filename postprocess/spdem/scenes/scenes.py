@@ -496,6 +496,9 @@ class BedGeneration(Scene):
         "h_tol": Param(0.1, "at rest: and the bed height changed by less than this many r_i over one check", positive=True),
         "drag_time": Param(0.02, "settling aid: time constant m/gamma of a drag (fix viscous) applied after the fall, removed before the final rest check (s); 0: none", nonneg=True, unit="s"),
         "drag_start": Param(None, "settling aid: time the drag starts (s; default: the top agglomerates' fall time onto a bed of porosity 0.42)", nonneg=True, unit="s"),
+        "settle_friction": Param(None, "settling aid: sliding friction between sub-particles (and, by the wall factor, with the walls) "
+                                       "while the bed falls and settles (default: the material's mu); the material's mu is "
+                                       "restored before the final rest check", nonneg=True),
         "check_time": Param(0.005, "interval of the rest check and of the table (s)", positive=True, unit="s"),
         "max_time": Param(1.0, "longest settling time before the final rest check (s)", positive=True, unit="s"),
         "final_time": Param(0.02, "longest final rest check without drag (s)", positive=True, unit="s"),
@@ -556,6 +559,7 @@ class BedGeneration(Scene):
             restart_every=_steps(v["restart_time"], dt) if v["restart_time"] > 0 else 0,
             cells=surface_cells(rc, cell), cell=cell, box=box, ntypes=2, bond_gap=_gap(v, sf),
             drag_time=v["drag_time"], drag_gamma=drag_gamma, drag_start=drag_start, fall_steps=_steps(drag_start, dt),
+            settle_friction=mat.mu if v["settle_friction"] is None else v["settle_friction"],
             inputs=inputs, template_coordination=sf.header.get("coordination"), placement=v["placement"],
             processors="* * 1",
             template_path=str(sf.path), template_n=sf.n,
@@ -568,6 +572,9 @@ class BedGeneration(Scene):
             ("damping", f"contact damping (restitution {g(v['restitution'])})"),
             ("settling aid", (f"drag (fix viscous, {g(v['drag_time'])} s) from {g(drag_start)} s until the kinetic energy is below "
                               f"the rest threshold, then removed") if drag_gamma > 0 else "none"),
+            ("settling friction", f"{g(ctx['settle_friction'])} between sub-particles until the kinetic energy is below the rest "
+                                  f"threshold, then the material's {g(mat.mu)} for the final rest check") if ctx["settle_friction"] != mat.mu else
+            ("settling friction", f"the material's {g(mat.mu)} throughout"),
             ("at rest", f"without drag: kinetic energy < {g(v['ke_ratio'])} M g H/2 and height change < {g(v['h_tol'])} r_i over {g(v['check_time'])} s "
                         f"(settling at most {g(v['max_time'])} s, then at most {g(v['final_time'])} s of final check)"),
             ("outputs", f"table bed.txt and thermo every {check} steps: rms speed, surface height, porosity (eq. 6), bonds; "
