@@ -498,7 +498,8 @@ class BedGeneration(Scene):
         "drag_start": Param(None, "settling aid: time the drag starts (s; default: the top agglomerates' fall time onto a bed of porosity 0.42)", nonneg=True, unit="s"),
         "settle_friction": Param(None, "settling aid: sliding friction between sub-particles (and, by the wall factor, with the walls) "
                                        "while the bed falls and settles (default: the material's mu); the material's mu is "
-                                       "restored before the final rest check", nonneg=True),
+                                       "restored before the final rest check (measured, reduced bed: mu 0.5 rests at 0.352, "
+                                       "then flows again with mu 0.04: docs/validation.md)", nonneg=True),
         "check_time": Param(0.005, "interval of the rest check and of the table (s)", positive=True, unit="s"),
         "max_time": Param(1.0, "longest settling time before the final rest check (s)", positive=True, unit="s"),
         "final_time": Param(0.02, "longest final rest check without drag (s)", positive=True, unit="s"),
