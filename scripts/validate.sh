@@ -16,10 +16,11 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 PY=.venv/bin/python
 OUT=${VALIDATE_OUT:-results/validate}
 mkdir -p "$OUT"
+selected() { [ -z "${ONLY:-}" ] || [[ $1 =~ $ONLY ]]; }   # ONLY=regex: a subset
 run() {  # name scene params...
   local name=$1 scene=$2; shift 2
   local sets=(); for p in "$@"; do sets+=(--set "$p"); done
-  if [ -n "${ONLY:-}" ] && ! [[ $name =~ $ONLY ]]; then return; fi   # ONLY=regex: a subset
+  selected "$name" || return 0
   if [ -f "$OUT/$name/done.json" ]; then echo "[validate] $name: done before, skipped"; return; fi
   echo "[validate] $name: $scene $*"
   $PY -m spdem.scenes render "$scene" --out "$OUT/$name" "${sets[@]}" --run --np "${NP:-1}" --timeout 20000 \
@@ -65,7 +66,7 @@ run hard_impact_paper         compression scale=paper kt_ratio=0.1 plate_speed=1
 NP=2 run hard_impact_paper_np2 compression scale=paper kt_ratio=0.1 plate_speed=10 dump_strains=
 # Figure 11 at the reduced scale: final porosity against load at 35, 37, 39 C from one
 # settled bed (BED=dir of a finished bed_generation run to reuse one, e.g. the demo's).
-if [ -z "${ONLY:-}" ] || [[ fig11 =~ $ONLY ]]; then
+if selected fig11; then
   FIG=$OUT/fig11_reduced
   BED=${BED:-$FIG/bed_generation}
   if [ ! -f "$BED/done.json" ]; then
@@ -86,7 +87,7 @@ if [ -f "$BEDH/done.json" ]; then
   # a restart in the middle of the loaded run: the same case stopped by the runner's timeout
   # (RESTART_AFTER s; restart files every 0.02 s of load), then resumed on 2 ranks
   R=$OUT/hard_bed_39C_4.7kPa_restart
-  if [ ! -f "$R/done.json" ] && { [ -z "${ONLY:-}" ] || [[ ${R##*/} =~ $ONLY ]]; }; then
+  if [ ! -f "$R/done.json" ] && selected "${R##*/}"; then
     sets=(); for p in "${HB[@]}"; do sets+=(--set "$p"); done
     [ -d "$R" ] || $PY -m spdem.scenes render bed_compression --out "$R" "${sets[@]}" --run --timeout "${RESTART_AFTER:-240}" || true
     $PY -m spdem.scenes run "$R" --np 2 --timeout 20000 || echo "[validate] ${R##*/} FAILED"

@@ -574,8 +574,8 @@ class BedGeneration(Scene):
             ("settling aid", (f"drag (fix viscous, {g(v['drag_time'])} s) from {g(drag_start)} s until the kinetic energy is below "
                               f"the rest threshold, then removed") if drag_gamma > 0 else "none"),
             ("settling friction", f"{g(ctx['settle_friction'])} between sub-particles until the kinetic energy is below the rest "
-                                  f"threshold, then the material's {g(mat.mu)} for the final rest check") if ctx["settle_friction"] != mat.mu else
-            ("settling friction", f"the material's {g(mat.mu)} throughout"),
+                                  f"threshold, then the material's {g(mat.mu)} for the final rest check"
+                                  if ctx["settle_friction"] != mat.mu else f"the material's {g(mat.mu)} throughout"),
             ("at rest", f"without drag: kinetic energy < {g(v['ke_ratio'])} M g H/2 and height change < {g(v['h_tol'])} r_i over {g(v['check_time'])} s "
                         f"(settling at most {g(v['max_time'])} s, then at most {g(v['final_time'])} s of final check)"),
             ("outputs", f"table bed.txt and thermo every {check} steps: rms speed, surface height, porosity (eq. 6), bonds; "
