@@ -45,16 +45,17 @@ def wall_per_atom_step(model: str, n: int, steps: int, repeat: int, work: Path) 
     return times
 
 
-def instructions(model: str, n: int, steps: int, work: Path) -> int:
+def instructions(model: str, n: int, steps: int, work: Path, binary: Path = ROOT / "build/bin/liggghts",
+                 extra: str = "") -> int:
     nx, ny, nz = SHAPES[n]
     d = work / f"cg-{model}-{n}-{steps}"
     d.mkdir(parents=True, exist_ok=True)
     for f in DECKS.iterdir():
         (d / f.name).write_text(f.read_text())
-    cmd = ["valgrind", "--tool=callgrind", f"--callgrind-out-file={d}/cg.out", str(ROOT / "build/bin/liggghts"),
+    cmd = ["valgrind", "--tool=callgrind", f"--callgrind-out-file={d}/cg.out", str(binary),
            "-var", "model", model, "-var", "nx", str(nx), "-var", "ny", str(ny), "-var", "nz", str(nz),
-           "-var", "steps", str(steps), "-in", "kernel_block.in"]
-    p = subprocess.run(cmd, cwd=d, capture_output=True, text=True)
+           "-var", "steps", str(steps), *(["-var", "pair_extra", extra] if extra else []), "-in", "kernel_block.in"]
+    p = subprocess.run(cmd, cwd=d, capture_output=True, text=True, errors="replace")
     m = re.search(r"Collected : (\d+)", p.stderr)
     assert m, p.stderr[-2000:]
     return int(m.group(1))

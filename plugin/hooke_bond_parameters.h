@@ -24,6 +24,7 @@
 #include "lammps.h"
 #include "property_registry.h"
 #include "global_properties.h"
+#include "settings.h"
 
 namespace LIGGGHTS {
 namespace HookeBond {
@@ -99,6 +100,104 @@ inline double number_keyword(LAMMPS *lmp, const char *keyword, double def,
   }
   return v;
 }
+
+// ---------------------------------------------------------------------------------
+// The keywords of `pair_style gran model hooke/bond`: one table each, the only place
+// where a keyword's name, default, range and message are written.
+
+// numeric keywords
+enum NumberKeyword {
+  TEMPERATURE_FACTOR,     // f, a number or v_name (resolved by the model)
+  BOND_FORM_UNTIL,        // last time step at which bonds form
+  BOND_GAP,               // bonds form at r <= (1 + gap)(r_i + r_j)
+  ROLLING_FACTOR,         // k_roll = factor K_N a^2
+  TWISTING_FACTOR,        // k_twist = factor K_T a^2
+  MAX_OVERLAP,            // overlap guard, fraction of the smaller radius
+  N_NUMBER_KEYWORDS
+};
+
+struct NumberSpec {
+  const char *name;
+  double def;             // value when the keyword is absent
+  double lo;              // lower bound ...
+  bool lo_open;           // ... excluded (true) or included (false)
+  const char *range;      // the bound in words, for the error message
+};
+
+inline const NumberSpec &number_spec(int k)
+{
+  static const NumberSpec table[N_NUMBER_KEYWORDS] = {
+    { "temperatureFactor",       1.0,   0.0,     true,  "> 0" },
+    { "bondFormUntil",           0.0,   -1.0e18, false, "a time step number" },
+    { "bondGap",                 0.0,   0.0,     false, ">= 0 (a fraction of r_i + r_j)" },
+    { "rollingStiffnessFactor",  0.25,  0.0,     false, ">= 0" },
+    { "twistingStiffnessFactor", 0.5,   0.0,     false, ">= 0" },
+    { "maxOverlap",              0.5,   0.0,     true,  "> 0 (a fraction of the smaller radius)" },
+  };
+  return table[k];
+}
+
+// on/off keywords
+enum SwitchKeyword {
+  TANGENTIAL_DAMPING,       // tangential dashpot C_T
+  ABSOLUTE_DAMPING,         // gamman_abs/gammat_abs (kg/s) instead of mass-scaled gamman/gammat
+  DAMPING_FOLLOWS_FACTOR,   // damping times sqrt(f): constant damping ratio
+  BOND_REFERENCE_FORMATION, // rest length = distance at formation (else r_i + r_j)
+  BOND_HEALING,             // a broken bond may form again while formation is on
+  BOND_SHEAR_YIELD,         // eq. 5 read literally: slip back to mu F_N, the bond holds
+  N_SWITCH_KEYWORDS
+};
+
+struct SwitchSpec {
+  const char *name;
+  bool def;
+};
+
+inline const SwitchSpec &switch_spec(int k)
+{
+  static const SwitchSpec table[N_SWITCH_KEYWORDS] = {
+    { "tangential_damping",        true  },
+    { "absolute_damping",          false },
+    { "dampingFollowsTemperature", true  },
+    { "bondReferenceFormation",    false },
+    { "bondHealing",               false },
+    { "bondShearYield",            false },
+  };
+  return table[k];
+}
+
+// The values of all keywords. LIGGGHTS' Settings parser must know every keyword (it
+// refuses unknown ones) and reads numbers with atof, which turns a typo into 0 without
+// a word; the numbers registered with it are therefore read again strictly (parse()).
+struct Keywords {
+  double number[N_NUMBER_KEYWORDS];
+  bool on[N_SWITCH_KEYWORDS];
+
+  Keywords()
+  {
+    for (int k = 0; k < N_NUMBER_KEYWORDS; k++) number[k] = number_spec(k).def;
+    for (int k = 0; k < N_SWITCH_KEYWORDS; k++) on[k] = switch_spec(k).def;
+  }
+
+  void register_all(Settings &settings)
+  {
+    for (int k = 0; k < N_SWITCH_KEYWORDS; k++)
+      settings.registerOnOff(switch_spec(k).name, on[k], switch_spec(k).def);
+    for (int k = 0; k < N_NUMBER_KEYWORDS; k++)
+      settings.registerDoubleSetting(number_spec(k).name, number[k], number_spec(k).def);
+  }
+
+  // Every numeric keyword read strictly and checked against its range; `skip` is left
+  // as the parser set it (a keyword the caller reads itself, e.g. one naming a variable).
+  void parse(LAMMPS *lmp, int skip = -1)
+  {
+    for (int k = 0; k < N_NUMBER_KEYWORDS; k++) {
+      if (k == skip) continue;
+      const NumberSpec &s = number_spec(k);
+      number[k] = number_keyword(lmp, s.name, s.def, s.lo, s.lo_open, s.range);
+    }
+  }
+};
 
 }  // namespace HookeBond
 }  // namespace LIGGGHTS

@@ -67,12 +67,7 @@ namespace ContactModels
       NormalModelBase(lmp, hsetup, c),
       k_n(NULL), k_t(NULL), gamma_n(NULL), gamma_t(NULL), coeff_frict(NULL),
       strength_n(NULL), strength_t(NULL),
-      tangential_damping(true), absolute_damping(false), damping_follows_factor(true),
-      bond_reference_formation(false), healing(false), shear_yield(false),
-      factor_setting(1.0), bond_form_until_setting(0.0), bond_gap_setting(0.0),
-      roll_factor_setting(0.25), twist_factor_setting(0.5), max_overlap_setting(0.5),
-      factor(1.0), factor_var(-1), bond_form_until(0), bond_gap(0.0),
-      roll_factor(0.25), twist_factor(0.5), max_overlap(0.5), forming(false), damping_scale(1.0),
+      factor(1.0), factor_var(-1), bond_form_until(0), forming(false), damping_scale(1.0),
       fix_agglomerate(NULL), fix_broken(NULL), fix_intact(NULL),
       fix_broken_tension(NULL), fix_broken_shear(NULL),
       m_min(0.0), kn_max(0.0), kt_max(0.0), gamma_over_sqrt_kn(0.0), zeta_base(0.0), dt_crit_base(0.0)
@@ -92,23 +87,7 @@ namespace ContactModels
       h_length = hsetup->add_history_value("bond_length", "0");
     }
 
-    void registerSettings(Settings & settings)
-    {
-      settings.registerOnOff("tangential_damping", tangential_damping, true);
-      settings.registerOnOff("absolute_damping", absolute_damping, false);
-      settings.registerOnOff("dampingFollowsTemperature", damping_follows_factor, true);
-      settings.registerOnOff("bondReferenceFormation", bond_reference_formation, false);
-      settings.registerOnOff("bondHealing", healing, false);
-      settings.registerOnOff("bondShearYield", shear_yield, false);
-      // the numbers are registered so that the parser accepts them; they are read
-      // strictly (and temperatureFactor may name a variable) in postSettings
-      settings.registerDoubleSetting("temperatureFactor", factor_setting, 1.0);
-      settings.registerDoubleSetting("bondFormUntil", bond_form_until_setting, 0.0);
-      settings.registerDoubleSetting("bondGap", bond_gap_setting, 0.0);
-      settings.registerDoubleSetting("rollingStiffnessFactor", roll_factor_setting, 0.25);
-      settings.registerDoubleSetting("twistingStiffnessFactor", twist_factor_setting, 0.5);
-      settings.registerDoubleSetting("maxOverlap", max_overlap_setting, 0.5);
-    }
+    void registerSettings(Settings & settings) { keywords.register_all(settings); }
 
     inline void postSettings(IContactHistorySetup *, ContactModelBase *)
     {
@@ -124,20 +103,27 @@ namespace ContactModels
           error->all(FLERR, buf);
         }
       }
-      const char *f = keyword_value(lmp, "temperatureFactor");
-      if (f && strncmp(f, "v_", 2) == 0) {
+      const char *f = keyword_value(lmp, number_spec(TEMPERATURE_FACTOR).name);
+      const bool factor_is_variable = f && strncmp(f, "v_", 2) == 0;
+      keywords.parse(lmp, factor_is_variable ? TEMPERATURE_FACTOR : -1);
+      if (factor_is_variable) {
         snprintf(factor_name, sizeof(factor_name), "%s", f + 2);
         factor_var = 0;   // resolved in connectToProperties (the variable may come later)
       } else {
-        factor = number_keyword(lmp, "temperatureFactor", 1.0, 0.0, true, "> 0");
+        factor = keywords.number[TEMPERATURE_FACTOR];
         factor_var = -1;
       }
-      const double until = number_keyword(lmp, "bondFormUntil", 0.0, -1.0e18, false, "a time step number");
-      bond_form_until = static_cast<bigint>(floor(until));
-      bond_gap     = number_keyword(lmp, "bondGap", 0.0, 0.0, false, ">= 0 (a fraction of r_i + r_j)");
-      roll_factor  = number_keyword(lmp, "rollingStiffnessFactor", 0.25, 0.0, false, ">= 0");
-      twist_factor = number_keyword(lmp, "twistingStiffnessFactor", 0.5, 0.0, false, ">= 0");
-      max_overlap  = number_keyword(lmp, "maxOverlap", 0.5, 0.0, true, "> 0 (a fraction of the smaller radius)");
+      bond_form_until = static_cast<bigint>(floor(keywords.number[BOND_FORM_UNTIL]));
+      opt.tangential_damping = keywords.on[TANGENTIAL_DAMPING];
+      opt.absolute_damping   = keywords.on[ABSOLUTE_DAMPING];
+      opt.damping_follows_factor = keywords.on[DAMPING_FOLLOWS_FACTOR];
+      opt.reference_formation = keywords.on[BOND_REFERENCE_FORMATION];
+      opt.healing     = keywords.on[BOND_HEALING];
+      opt.shear_yield = keywords.on[BOND_SHEAR_YIELD];
+      opt.bond_gap     = keywords.number[BOND_GAP];
+      opt.roll_factor  = keywords.number[ROLLING_FACTOR];
+      opt.twist_factor = keywords.number[TWISTING_FACTOR];
+      opt.max_overlap  = keywords.number[MAX_OVERLAP];
 
       fix_broken         = per_atom_counter("brokenBonds");
       fix_intact         = per_atom_counter("intactBonds");
@@ -159,7 +145,7 @@ namespace ContactModels
       registry.connect("coeffFrict", coeff_frict, caller);
       registry.connect("bondNormalStrength", strength_n, caller);
       registry.connect("bondTangentialStrength", strength_t, caller);
-      if (absolute_damping) {
+      if (opt.absolute_damping) {
         registry.registerProperty("gamman_abs", &MODEL_PARAMS::createGammanAbs);
         registry.registerProperty("gammat_abs", &MODEL_PARAMS::createGammatAbs);
         registry.connect("gamman_abs", gamma_n, caller);
@@ -179,8 +165,8 @@ namespace ContactModels
       check_matrix(lmp, coeff_frict, nt, "coefficientFriction", 0.0, false, ">= 0");
       check_matrix(lmp, strength_n, nt, "bondNormalStrength", 0.0, false, ">= 0 (N)");
       check_matrix(lmp, strength_t, nt, "bondTangentialStrength", 0.0, false, ">= 0 (N)");
-      check_matrix(lmp, gamma_n, nt, absolute_damping ? "gamman_abs" : "gamman", 0.0, false, ">= 0");
-      check_matrix(lmp, gamma_t, nt, absolute_damping ? "gammat_abs" : "gammat", 0.0, false, ">= 0");
+      check_matrix(lmp, gamma_n, nt, opt.absolute_damping ? "gamman_abs" : "gamman", 0.0, false, ">= 0");
+      check_matrix(lmp, gamma_t, nt, opt.absolute_damping ? "gammat_abs" : "gammat", 0.0, false, ">= 0");
 
       kn_max = kt_max = gamma_over_sqrt_kn = 0.0;
       double stretch_max = 0.0;   // largest elastic stretch before a tensile break, per radsum
@@ -197,7 +183,7 @@ namespace ContactModels
       // is not visited and its history is dropped. Breaking happens at most at a
       // separation (1 + bondGap + stretch) * radsum; add 2 % of radsum, far more than
       // a pair moves in one step.
-      neighbor->register_contact_dist_factor(1.0 + bond_gap + stretch_max + 0.02);
+      neighbor->register_contact_dist_factor(1.0 + opt.bond_gap + stretch_max + 0.02);
 
       if (factor_var >= 0) {
         factor_var = input->variable->find(factor_name);
@@ -234,7 +220,7 @@ namespace ContactModels
           error->all(FLERR, buf);
         }
       }
-      damping_scale = damping_follows_factor ? sqrt(factor) : 1.0;
+      damping_scale = opt.damping_follows_factor ? sqrt(factor) : 1.0;
       // arrays and numbers the pair loop reads, fetched once per pass
       pass.omega = atom->omega; pass.rmass = atom->rmass; pass.mass = atom->mass;
       pass.nlocal = atom->nlocal; pass.dt = update->dt;
@@ -271,7 +257,7 @@ namespace ContactModels
         Geometry g;
         separated_geometry(scdata, g);
         pair_force(scdata, g, false, i_forces, j_forces);
-      } else if (state == UNBONDED || healing) {
+      } else if (state == UNBONDED || opt.healing) {
         // an unbonded pair apart: no force, forget it
         if (scdata.contact_flags) *scdata.contact_flags &= ~CONTACT_NORMAL_MODEL;
         double *hist = scdata.contact_history;
@@ -283,6 +269,236 @@ namespace ContactModels
     }
 
   private:
+    // ------------------------------------------------------------------ the pair law
+    struct Geometry {
+      double r, rinv, en[3], meff, vn, deltan, cri, crj, vt[3];
+    };
+
+    // Coefficients of one pair at the current temperature factor f (K_N, K_T, R_NB, R_TB,
+    // mu times f; the dashpots times sqrt(f) with dampingFollowsTemperature).
+    struct Coefficients {
+      double kn, kt, mu, gamman, gammat, strength_n, strength_t;
+    };
+
+    // The force on i (on j: minus it): normal magnitude along en and tangential vector.
+    struct PairForce {
+      double normal, tangential[3];
+    };
+
+    // The pair law, for touching (surfacesIntersect) and separated (surfacesClose) pairs
+    // alike: bond formation, the bonded law (eq. 2-5 and the bond moments) or the unbonded
+    // law, then the force and torque on both sub-particles.
+    void pair_force(SurfacesCloseData & d, const Geometry & g, const bool touching, ForceData & fi, ForceData & fj)
+    {
+      double * const hist = d.contact_history;
+      const bool update_state = d.computeflag;
+      const bool update_springs = d.computeflag && d.shearupdate;
+
+      int state = static_cast<int>(hist[h_state]);
+      if (state != BONDED && update_state && may_form(state, g.r, d))
+        state = form_bond(hist, g.r, d.radsum);
+      if (state != BONDED && !touching) {
+        // formation window open but no bond made: a separated unbonded pair
+        if (d.contact_flags && state == UNBONDED) *d.contact_flags &= ~CONTACT_NORMAL_MODEL;
+        return;
+      }
+      if (d.contact_flags) *d.contact_flags |= CONTACT_NORMAL_MODEL;
+      d.has_force_update = true;
+
+      const Coefficients c = coefficients(d.itype, d.jtype, g.meff);
+      const double rmin = d.radi < d.radj ? d.radi : d.radj;
+      if (touching && g.deltan > opt.max_overlap * rmin)
+        blow_up(d, "overlap/min radius", g.deltan / rmin);
+
+      double * const shear = &hist[h_shear];
+      if (update_springs) advance_in_plane(shear, g.vt, g.en, pass.dt);
+
+      PairForce f;
+      if (state == BONDED) {
+        state = bonded_law(hist, g, c, update_springs, f);
+        if (state == BONDED) {
+          if (update_state) count_intact(d.i, d.j);
+          bond_moments(hist, g.en, pass.omega[d.i], pass.omega[d.j], c, rmin, update_springs, fi, fj);
+        } else {
+          if (update_state) record_break(hist, state, d.i, d.j);
+          if (!touching) {   // apart: the broken pair carries nothing
+            if (update_springs) shear[0] = shear[1] = shear[2] = 0.0;
+            d.has_force_update = false;
+            return;
+          }
+        }
+      }
+      if (state != BONDED) unbonded_law(shear, g, c, update_springs, f);
+      apply(f, g, fi, fj);
+    }
+
+    // Bond formation: only while formation is on, between sub-particles of one
+    // agglomerate within the gap, never for a broken pair (unless bondHealing).
+    inline bool may_form(int state, double r, const SurfacesCloseData & d) const
+    {
+      return forming && (state == UNBONDED || opt.healing)
+             && r <= (1.0 + opt.bond_gap) * d.radsum && same_agglomerate(d.i, d.j);
+    }
+
+    // A new bond: rest length r_i + r_j or the distance at formation, springs unloaded.
+    inline int form_bond(double *hist, double r, double radsum) const
+    {
+      hist[h_state] = BONDED;
+      hist[h_length] = opt.reference_formation ? r : radsum;
+      for (int k = 0; k < 3; k++) hist[h_shear + k] = hist[h_roll + k] = 0.0;
+      hist[h_twist] = 0.0;
+      return BONDED;
+    }
+
+    inline Coefficients coefficients(int itype, int jtype, double meff) const
+    {
+      Coefficients c;
+      const double f = factor;
+      c.kn = f * k_n[itype][jtype];
+      c.kt = f * k_t[itype][jtype];
+      c.mu = f * coeff_frict[itype][jtype];
+      c.gamman = damping_scale * (opt.absolute_damping ? gamma_n[itype][jtype] : meff * gamma_n[itype][jtype]);
+      c.gammat = opt.tangential_damping ? damping_scale * (opt.absolute_damping ? gamma_t[itype][jtype] : meff * gamma_t[itype][jtype]) : 0.0;
+      c.strength_n = f * strength_n[itype][jtype];
+      c.strength_t = f * strength_t[itype][jtype];
+      return c;
+    }
+
+    // Bonded pair (eq. 2-5): the normal spring carries tension up to R_NB (eq. 4); the
+    // tangential spring up to mu F_N + R_TB (eq. 5), beyond which the bond breaks or, with
+    // bondShearYield, slips back to mu F_N and holds. Returns the new state; the force
+    // is set only for a bond that holds.
+    inline int bonded_law(double *hist, const Geometry & g, const Coefficients & c,
+                          bool update_springs, PairForce & f) const
+    {
+      double * const shear = &hist[h_shear];
+      const double Ft_el = c.kt * norm3(shear);
+      const double Fn_el = c.kn * (hist[h_length] - g.r);   // > 0 compression, < 0 tension
+      if (-Fn_el > c.strength_n) return BROKEN_TENSION;      // eq. 4: tension beyond R_NB
+      const bool slip = Ft_el > c.mu * Fn_el + c.strength_t; // eq. 5: beyond mu F_N + R_TB
+      if (slip && !opt.shear_yield) return BROKEN_SHEAR;
+      f.normal = Fn_el - c.gamman * g.vn;
+      elastic_tangential(c.kt, shear, f.tangential);
+      if (slip)   // eq. 5 read literally: the bond slips back to F_T = mu F_N (none in tension)
+        slide_to(Fn_el > 0.0 ? c.mu * Fn_el : 0.0, Ft_el, c.kt, update_springs, shear, f.tangential);
+      else
+        add_dashpot(c.gammat, g.vt, f.tangential);
+      return BONDED;
+    }
+
+    // Unbonded contact: Hooke without tension, Coulomb friction mu F_N.
+    inline void unbonded_law(double *shear, const Geometry & g, const Coefficients & c,
+                             bool update_springs, PairForce & f) const
+    {
+      const double Ft_el = c.kt * norm3(shear);
+      elastic_tangential(c.kt, shear, f.tangential);
+      f.normal = c.kn * g.deltan - c.gamman * g.vn;
+      if (f.normal < 0.0) f.normal = 0.0;
+      const double limit = c.mu * f.normal;
+      if (Ft_el > limit)
+        slide_to(limit, Ft_el, c.kt, update_springs, shear, f.tangential);
+      else
+        add_dashpot(c.gammat, g.vt, f.tangential);
+    }
+
+    // Force on i (j: the opposite) and the torques of the tangential force.
+    static inline void apply(const PairForce & f, const Geometry & g, ForceData & fi, ForceData & fj)
+    {
+      const double *en = g.en, *ft = f.tangential;
+      const double F0 = f.normal * en[0] + ft[0], F1 = f.normal * en[1] + ft[1], F2 = f.normal * en[2] + ft[2];
+      fi.delta_F[0] += F0; fi.delta_F[1] += F1; fi.delta_F[2] += F2;
+      fj.delta_F[0] -= F0; fj.delta_F[1] -= F1; fj.delta_F[2] -= F2;
+      const double t0 = en[1] * ft[2] - en[2] * ft[1], t1 = en[2] * ft[0] - en[0] * ft[2], t2 = en[0] * ft[1] - en[1] * ft[0];
+      fi.delta_torque[0] -= g.cri * t0; fi.delta_torque[1] -= g.cri * t1; fi.delta_torque[2] -= g.cri * t2;
+      fj.delta_torque[0] -= g.crj * t0; fj.delta_torque[1] -= g.crj * t1; fj.delta_torque[2] -= g.crj * t2;
+    }
+
+    // Bond resistance to relative rotation: rolling (tangent plane) and twisting
+    // (about the normal) springs with dashpots, k_roll = rollingStiffnessFactor*kn*a^2,
+    // k_twist = twistingStiffnessFactor*kt*a^2, a = the smaller radius (a beam of the
+    // sphere's cross-section: kn a^2/4 in bending, kt a^2/2 in torsion by default).
+    inline void bond_moments(double *hist, const double *en, const double *wi, const double *wj,
+                             const Coefficients & c, double a, bool update_springs,
+                             ForceData & fi, ForceData & fj) const
+    {
+      const double a2 = a * a;
+      const double kr = opt.roll_factor * c.kn * a2, gr = opt.roll_factor * c.gamman * a2;
+      const double kw = opt.twist_factor * c.kt * a2, gw = opt.twist_factor * c.gammat * a2;
+      const double w[3] = { wi[0] - wj[0], wi[1] - wj[1], wi[2] - wj[2] };
+      const double wn = w[0] * en[0] + w[1] * en[1] + w[2] * en[2];
+      const double wr[3] = { w[0] - wn * en[0], w[1] - wn * en[1], w[2] - wn * en[2] };
+      double * const roll = &hist[h_roll];
+      if (update_springs) {
+        advance_in_plane(roll, wr, en, pass.dt);
+        hist[h_twist] += wn * pass.dt;
+      }
+      const double mt = -(kw * hist[h_twist] + gw * wn);
+      const double M0 = -(kr * roll[0] + gr * wr[0]) + mt * en[0];
+      const double M1 = -(kr * roll[1] + gr * wr[1]) + mt * en[1];
+      const double M2 = -(kr * roll[2] + gr * wr[2]) + mt * en[2];
+      fi.delta_torque[0] += M0; fi.delta_torque[1] += M1; fi.delta_torque[2] += M2;
+      fj.delta_torque[0] -= M0; fj.delta_torque[1] -= M1; fj.delta_torque[2] -= M2;
+    }
+
+    // ------------------------------------------------------------------ spring helpers
+    // A spring kept in the tangent plane (Cundall-Strack): s += rate dt, then the part
+    // along the normal en removed. For the shear spring (rate: tangential velocity) and
+    // the rolling spring (rate: rolling part of the relative angular velocity).
+    static inline void advance_in_plane(double *s, const double *rate, const double *en, double dt)
+    {
+      s[0] += rate[0] * dt; s[1] += rate[1] * dt; s[2] += rate[2] * dt;
+      const double sn = s[0] * en[0] + s[1] * en[1] + s[2] * en[2];
+      s[0] -= sn * en[0]; s[1] -= sn * en[1]; s[2] -= sn * en[2];
+    }
+
+    static inline double norm3(const double *s) { return sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]); }
+
+    static inline void elastic_tangential(double kt, const double *shear, double *ft)
+    {
+      ft[0] = -kt * shear[0]; ft[1] = -kt * shear[1]; ft[2] = -kt * shear[2];
+    }
+
+    static inline void add_dashpot(double gammat, const double *vt, double *ft)
+    {
+      ft[0] -= gammat * vt[0]; ft[1] -= gammat * vt[1]; ft[2] -= gammat * vt[2];
+    }
+
+    // Sliding: the elastic tangential force (magnitude Ft_el) scaled back to `limit` and
+    // the spring reset to match (Coulomb for unbonded pairs, eq. 5's slip for bonds).
+    static inline void slide_to(double limit, double Ft_el, double kt, bool update_springs, double *shear, double *ft)
+    {
+      const double ratio = Ft_el > 0.0 ? limit / Ft_el : 0.0;
+      ft[0] *= ratio; ft[1] *= ratio; ft[2] *= ratio;
+      if (update_springs && kt > 0.0) { shear[0] = -ft[0] / kt; shear[1] = -ft[1] / kt; shear[2] = -ft[2] / kt; }
+    }
+
+    // ------------------------------------------------------------------ bookkeeping
+    inline void count_intact(int i, int j)
+    {
+      pass.intact[i] += 1.0;
+      if (j < pass.nlocal) pass.intact[j] += 1.0;
+    }
+
+    inline void record_break(double *hist, int state, int i, int j)
+    {
+      hist[h_state] = state;
+      count(fix_broken, i, j);
+      count(state == BROKEN_TENSION ? fix_broken_tension : fix_broken_shear, i, j);
+    }
+
+    inline void count(FixPropertyAtom *fix, int i, int j)
+    {
+      fix->vector_atom[i] += 1.0;
+      if (j < pass.nlocal) fix->vector_atom[j] += 1.0;
+    }
+
+    inline bool same_agglomerate(int i, int j) const
+    {
+      if (!fix_agglomerate) return false;
+      const double ai = fix_agglomerate->vector_atom[i];
+      return ai > 0.0 && ai == fix_agglomerate->vector_atom[j];
+    }
+
     FixPropertyAtom *per_atom_counter(const char *name)
     {
       FixPropertyAtom *fix = static_cast<FixPropertyAtom*>(modify->find_fix_property(name, "property/atom", "scalar", 0, 0, "model hooke/bond", false));
@@ -291,6 +507,35 @@ namespace ContactModels
       return modify->add_fix_property_atom(9, const_cast<char**>(fixarg), "model hooke/bond");
     }
 
+    // Geometry of a separated pair (surfacesClose): the geometric fields of the data
+    // structure belong to another pair there, so recompute from positions, velocities.
+    inline void separated_geometry(const SurfacesCloseData & d, Geometry & g) const
+    {
+      if (!(d.rsq < 1.0e300)) const_cast<NormalModel*>(this)->blow_up(d, "squared distance", d.rsq);
+      const int i = d.i, j = d.j;
+      g.r = sqrt(d.rsq);
+      g.rinv = 1.0 / g.r;
+      g.en[0] = d.delta[0] * g.rinv; g.en[1] = d.delta[1] * g.rinv; g.en[2] = d.delta[2] * g.rinv;
+      const double mi = pass.rmass ? pass.rmass[i] : pass.mass[d.itype];
+      const double mj = pass.rmass ? pass.rmass[j] : pass.mass[d.jtype];
+      g.meff = mi * mj / (mi + mj);
+      const double *vi = d.v_i, *vj = d.v_j, *wi = pass.omega[i], *wj = pass.omega[j];
+      const double vr0 = vi[0] - vj[0], vr1 = vi[1] - vj[1], vr2 = vi[2] - vj[2];
+      g.vn = vr0 * g.en[0] + vr1 * g.en[1] + vr2 * g.en[2];
+      g.deltan = d.radsum - g.r;
+      g.cri = d.radi - 0.5 * g.deltan;
+      g.crj = d.radj - 0.5 * g.deltan;
+      const double wr0 = (g.cri * wi[0] + g.crj * wj[0]) * g.rinv;
+      const double wr1 = (g.cri * wi[1] + g.crj * wj[1]) * g.rinv;
+      const double wr2 = (g.cri * wi[2] + g.crj * wj[2]) * g.rinv;
+      const double *dx = d.delta;
+      // same expression as LIGGGHTS' default surface model uses for touching pairs
+      g.vt[0] = vr0 - g.vn * g.en[0] - (dx[2] * wr1 - dx[1] * wr2);
+      g.vt[1] = vr1 - g.vn * g.en[1] - (dx[0] * wr2 - dx[2] * wr0);
+      g.vt[2] = vr2 - g.vn * g.en[2] - (dx[1] * wr0 - dx[0] * wr1);
+    }
+
+    // ------------------------------------------------------------------ stability
     // Smallest mass (global), for the stability limit. Collective: called in setup.
     void setup_timestep_check()
     {
@@ -313,7 +558,7 @@ namespace ContactModels
       zeta_base = 0.0;
       if (m_min < 1.0e300) {
         const double meff = 0.5 * m_min;   // C_N = gamman meff (mass-scaled) or gamman_abs
-        zeta_base = absolute_damping ? gamma_over_sqrt_kn / (2.0 * sqrt(meff)) : 0.5 * gamma_over_sqrt_kn * sqrt(meff);
+        zeta_base = opt.absolute_damping ? gamma_over_sqrt_kn / (2.0 * sqrt(meff)) : 0.5 * gamma_over_sqrt_kn * sqrt(meff);
       }
       if (comm->me == 0 && dt_crit_base > 0.0) {
         char buf[320];
@@ -345,229 +590,31 @@ namespace ContactModels
       }
     }
 
-    inline bool same_agglomerate(int i, int j) const
-    {
-      if (!fix_agglomerate) return false;
-      const double ai = fix_agglomerate->vector_atom[i];
-      return ai > 0.0 && ai == fix_agglomerate->vector_atom[j];
-    }
-
-    inline void count(FixPropertyAtom *fix, int i, int j)
-    {
-      fix->vector_atom[i] += 1.0;
-      if (j < pass.nlocal) fix->vector_atom[j] += 1.0;
-    }
-
     void blow_up(const SurfacesCloseData &d, const char *what, double value)
     {
       char buf[512];
       snprintf(buf, sizeof(buf), "model hooke/bond: unstable at step " BIGINT_FORMAT ": %s = %g between atoms %d and %d "
                "(radii %g %g m). The time step (%g s) is too large for the stiffness or the load is too high; "
                "reduce the time step or raise maxOverlap (now %g)",
-               update->ntimestep, what, value, atom->tag[d.i], atom->tag[d.j], d.radi, d.radj, update->dt, max_overlap);
+               update->ntimestep, what, value, atom->tag[d.i], atom->tag[d.j], d.radi, d.radj, update->dt, opt.max_overlap);
       error->one(FLERR, buf);
     }
 
-    struct Geometry {
-      double r, rinv, en[3], meff, vn, deltan, cri, crj, vt[3];
-    };
-
-    // Geometry of a separated pair (surfacesClose): the geometric fields of the data
-    // structure belong to another pair there, so recompute from positions, velocities.
-    inline void separated_geometry(const SurfacesCloseData & d, Geometry & g) const
-    {
-      if (!(d.rsq < 1.0e300)) const_cast<NormalModel*>(this)->blow_up(d, "squared distance", d.rsq);
-      const int i = d.i, j = d.j;
-      g.r = sqrt(d.rsq);
-      g.rinv = 1.0 / g.r;
-      g.en[0] = d.delta[0] * g.rinv; g.en[1] = d.delta[1] * g.rinv; g.en[2] = d.delta[2] * g.rinv;
-      const double mi = pass.rmass ? pass.rmass[i] : pass.mass[d.itype];
-      const double mj = pass.rmass ? pass.rmass[j] : pass.mass[d.jtype];
-      g.meff = mi * mj / (mi + mj);
-      const double *vi = d.v_i, *vj = d.v_j, *wi = pass.omega[i], *wj = pass.omega[j];
-      const double vr0 = vi[0] - vj[0], vr1 = vi[1] - vj[1], vr2 = vi[2] - vj[2];
-      g.vn = vr0 * g.en[0] + vr1 * g.en[1] + vr2 * g.en[2];
-      g.deltan = d.radsum - g.r;
-      g.cri = d.radi - 0.5 * g.deltan;
-      g.crj = d.radj - 0.5 * g.deltan;
-      const double wr0 = (g.cri * wi[0] + g.crj * wj[0]) * g.rinv;
-      const double wr1 = (g.cri * wi[1] + g.crj * wj[1]) * g.rinv;
-      const double wr2 = (g.cri * wi[2] + g.crj * wj[2]) * g.rinv;
-      const double *dx = d.delta;
-      // same expression as LIGGGHTS' default surface model uses for touching pairs
-      g.vt[0] = vr0 - g.vn * g.en[0] - (dx[2] * wr1 - dx[1] * wr2);
-      g.vt[1] = vr1 - g.vn * g.en[1] - (dx[0] * wr2 - dx[2] * wr0);
-      g.vt[2] = vr2 - g.vn * g.en[2] - (dx[1] * wr0 - dx[0] * wr1);
-    }
-
-    // The pair law, for touching (surfacesIntersect) and separated (surfacesClose)
-    // pairs alike.
-    void pair_force(SurfacesCloseData & d, const Geometry & g, const bool touching, ForceData & fi, ForceData & fj)
-    {
-      double * const hist = d.contact_history;
-      const int i = d.i, j = d.j, itype = d.itype, jtype = d.jtype;
-      const bool update_state = d.computeflag;
-      const bool update_springs = d.computeflag && d.shearupdate;
-
-      int state = static_cast<int>(hist[h_state]);
-      const double r = g.r;
-      const double en0 = g.en[0], en1 = g.en[1], en2 = g.en[2];
-      const double radsum = d.radsum;
-
-      // bond formation (only while formation is on, never for a broken pair)
-      if (state != BONDED && update_state && forming && (state == UNBONDED || healing)
-          && r <= (1.0 + bond_gap) * radsum && same_agglomerate(i, j)) {
-        state = BONDED;
-        hist[h_state] = BONDED;
-        hist[h_length] = bond_reference_formation ? r : radsum;
-        for (int k = 0; k < 3; k++) hist[h_shear + k] = hist[h_roll + k] = 0.0;
-        hist[h_twist] = 0.0;
-      }
-      if (state != BONDED && !touching) {
-        // formation window open but no bond made: a separated unbonded pair
-        if (d.contact_flags && state == UNBONDED) *d.contact_flags &= ~CONTACT_NORMAL_MODEL;
-        return;
-      }
-      if (d.contact_flags) *d.contact_flags |= CONTACT_NORMAL_MODEL;
-      d.has_force_update = true;
-
-      // coefficients, scaled by the temperature factor (damping by sqrt(factor))
-      const double F = factor;
-      const double kn = F * k_n[itype][jtype];
-      const double kt = F * k_t[itype][jtype];
-      const double mu = F * coeff_frict[itype][jtype];
-      const double gamman = damping_scale * (absolute_damping ? gamma_n[itype][jtype] : g.meff * gamma_n[itype][jtype]);
-      const double gammat = tangential_damping ? damping_scale * (absolute_damping ? gamma_t[itype][jtype] : g.meff * gamma_t[itype][jtype]) : 0.0;
-      const double vn = g.vn, deltan = g.deltan, cri = g.cri, crj = g.crj;
-      const double vt0 = g.vt[0], vt1 = g.vt[1], vt2 = g.vt[2];
-      const double rmin = d.radi < d.radj ? d.radi : d.radj;
-
-      if (touching && deltan > max_overlap * rmin)
-        blow_up(d, "overlap/min radius", deltan / rmin);
-
-      // tangential spring: increment, then keep it in the tangent plane
-      double * const shear = &hist[h_shear];
-      if (update_springs) {
-        const double dt = pass.dt;
-        shear[0] += vt0 * dt; shear[1] += vt1 * dt; shear[2] += vt2 * dt;
-        const double sn = shear[0] * en0 + shear[1] * en1 + shear[2] * en2;
-        shear[0] -= sn * en0; shear[1] -= sn * en1; shear[2] -= sn * en2;
-      }
-      double Ft0 = -kt * shear[0], Ft1 = -kt * shear[1], Ft2 = -kt * shear[2];
-      const double Ft_el = kt * sqrt(shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2]);
-
-      double Fn;
-      if (state == BONDED) {
-        const double Fn_el = kn * (hist[h_length] - r);   // > 0 compression, < 0 tension
-        const double RNB = F * strength_n[itype][jtype];
-        const double RTB = F * strength_t[itype][jtype];
-        bool slip = false;
-        if (-Fn_el > RNB) state = BROKEN_TENSION;                 // eq. 4: tension beyond R_NB
-        else if (Ft_el > mu * Fn_el + RTB) {                      // eq. 5: beyond mu F_N + R_TB
-          if (shear_yield) slip = true;                           // F_T = mu F_N, the bond holds
-          else state = BROKEN_SHEAR;
-        }
-        if (state != BONDED) {
-          if (update_state) {
-            hist[h_state] = state;
-            count(fix_broken, i, j);
-            count(state == BROKEN_TENSION ? fix_broken_tension : fix_broken_shear, i, j);
-          }
-          if (!touching) {   // apart: the broken pair carries nothing
-            if (update_springs) shear[0] = shear[1] = shear[2] = 0.0;
-            d.has_force_update = false;
-            return;
-          }
-        } else {
-          Fn = Fn_el - gamman * vn;
-          if (slip) {
-            // eq. 5 read literally: the bonded pair slips back to F_T = mu F_N (none in tension)
-            slide_to(Fn_el > 0.0 ? mu * Fn_el : 0.0, Ft_el, kt, update_springs, shear, Ft0, Ft1, Ft2);
-          } else {
-            Ft0 -= gammat * vt0; Ft1 -= gammat * vt1; Ft2 -= gammat * vt2;
-          }
-          if (update_state) {
-            pass.intact[i] += 1.0;
-            if (j < pass.nlocal) pass.intact[j] += 1.0;
-          }
-          bond_moments(hist, en0, en1, en2, pass.omega[i], pass.omega[j], kn, kt, gamman, gammat, rmin, update_springs, fi, fj);
-        }
-      }
-      if (state != BONDED) {
-        // unbonded contact: Hooke without tension, Coulomb friction
-        Fn = kn * deltan - gamman * vn;
-        if (Fn < 0.0) Fn = 0.0;
-        const double limit = mu * Fn;
-        if (Ft_el > limit) {
-          slide_to(limit, Ft_el, kt, update_springs, shear, Ft0, Ft1, Ft2);
-        } else {
-          Ft0 -= gammat * vt0; Ft1 -= gammat * vt1; Ft2 -= gammat * vt2;
-        }
-      }
-
-      // forces and the torques of the tangential force
-      const double F0 = Fn * en0 + Ft0, F1 = Fn * en1 + Ft1, F2 = Fn * en2 + Ft2;
-      fi.delta_F[0] += F0; fi.delta_F[1] += F1; fi.delta_F[2] += F2;
-      fj.delta_F[0] -= F0; fj.delta_F[1] -= F1; fj.delta_F[2] -= F2;
-      const double t0 = en1 * Ft2 - en2 * Ft1, t1 = en2 * Ft0 - en0 * Ft2, t2 = en0 * Ft1 - en1 * Ft0;
-      fi.delta_torque[0] -= cri * t0; fi.delta_torque[1] -= cri * t1; fi.delta_torque[2] -= cri * t2;
-      fj.delta_torque[0] -= crj * t0; fj.delta_torque[1] -= crj * t1; fj.delta_torque[2] -= crj * t2;
-    }
-
-    // Sliding: the elastic tangential force (magnitude Ft_el) scaled back to `limit` and
-    // the spring reset to match (Coulomb for unbonded pairs, eq. 5's slip for bonds).
-    static inline void slide_to(double limit, double Ft_el, double kt, bool update_springs, double *shear,
-                                double & Ft0, double & Ft1, double & Ft2)
-    {
-      const double ratio = Ft_el > 0.0 ? limit / Ft_el : 0.0;
-      Ft0 *= ratio; Ft1 *= ratio; Ft2 *= ratio;
-      if (update_springs && kt > 0.0) { shear[0] = -Ft0 / kt; shear[1] = -Ft1 / kt; shear[2] = -Ft2 / kt; }
-    }
-
-    // Bond resistance to relative rotation: rolling (tangent plane) and twisting
-    // (about the normal) springs with dashpots, k_roll = rollingStiffnessFactor*kn*a^2,
-    // k_twist = twistingStiffnessFactor*kt*a^2, a = the smaller radius (a beam of the
-    // sphere's cross-section: kn a^2/4 in bending, kt a^2/2 in torsion by default).
-    inline void bond_moments(double *hist, double en0, double en1, double en2,
-                             const double *wi, const double *wj, double kn, double kt,
-                             double gamman, double gammat, double a, bool update_springs,
-                             ForceData & fi, ForceData & fj)
-    {
-      const double a2 = a * a;
-      const double kr = roll_factor * kn * a2, gr = roll_factor * gamman * a2;
-      const double kw = twist_factor * kt * a2, gw = twist_factor * gammat * a2;
-      const double w0 = wi[0] - wj[0], w1 = wi[1] - wj[1], w2 = wi[2] - wj[2];
-      const double wn = w0 * en0 + w1 * en1 + w2 * en2;
-      const double wr0 = w0 - wn * en0, wr1 = w1 - wn * en1, wr2 = w2 - wn * en2;
-      double * const roll = &hist[h_roll];
-      if (update_springs) {
-        const double dt = pass.dt;
-        roll[0] += wr0 * dt; roll[1] += wr1 * dt; roll[2] += wr2 * dt;
-        const double rn = roll[0] * en0 + roll[1] * en1 + roll[2] * en2;
-        roll[0] -= rn * en0; roll[1] -= rn * en1; roll[2] -= rn * en2;
-        hist[h_twist] += wn * dt;
-      }
-      const double mt = -(kw * hist[h_twist] + gw * wn);
-      const double M0 = -(kr * roll[0] + gr * wr0) + mt * en0;
-      const double M1 = -(kr * roll[1] + gr * wr1) + mt * en1;
-      const double M2 = -(kr * roll[2] + gr * wr2) + mt * en2;
-      fi.delta_torque[0] += M0; fi.delta_torque[1] += M1; fi.delta_torque[2] += M2;
-      fj.delta_torque[0] -= M0; fj.delta_torque[1] -= M1; fj.delta_torque[2] -= M2;
-    }
-
+    // ------------------------------------------------------------------ members
     // coefficients (per type pair)
     double **k_n, **k_t, **gamma_n, **gamma_t, **coeff_frict, **strength_n, **strength_t;
-    // on/off settings
-    bool tangential_damping, absolute_damping, damping_follows_factor, bond_reference_formation, healing, shear_yield;
-    // raw numeric settings (parsed again strictly in postSettings)
-    double factor_setting, bond_form_until_setting, bond_gap_setting;
-    double roll_factor_setting, twist_factor_setting, max_overlap_setting;
-    // effective settings
+    // the pair_style keywords as given (HookeBond::Keywords: the table of names, defaults, ranges)
+    HookeBond::Keywords keywords;
+    // ... and as the pair law reads them
+    struct Options {
+      bool tangential_damping, absolute_damping, damping_follows_factor, reference_formation, healing, shear_yield;
+      double bond_gap, roll_factor, twist_factor, max_overlap;
+    } opt;
+    // temperature factor: a number, or an equal-style variable evaluated every step
     double factor;
     int factor_var;
     char factor_name[128];
     bigint bond_form_until;
-    double bond_gap, roll_factor, twist_factor, max_overlap;
     bool forming;
     struct Pass {
       double **omega, *rmass, *mass, *intact;
