@@ -113,6 +113,8 @@ enum NumberKeyword {
   ROLLING_FACTOR,         // k_roll = factor K_N a^2
   TWISTING_FACTOR,        // k_twist = factor K_T a^2
   MAX_OVERLAP,            // overlap guard, fraction of the smaller radius
+  STRENGTH_WEIBULL,       // Weibull modulus m of the bond strengths (0: no scatter)
+  STRENGTH_SEED,          // seed of the bond strength draw
   N_NUMBER_KEYWORDS
 };
 
@@ -133,6 +135,8 @@ inline const NumberSpec &number_spec(int k)
     { "rollingStiffnessFactor",  0.25,  0.0,     false, ">= 0" },
     { "twistingStiffnessFactor", 0.5,   0.0,     false, ">= 0" },
     { "maxOverlap",              0.5,   0.0,     true,  "> 0 (a fraction of the smaller radius)" },
+    { "bondStrengthWeibull",     0.0,   0.0,     false, ">= 0 (the Weibull modulus m of the bond strengths; 0: no scatter)" },
+    { "bondStrengthSeed",        1.0,   0.0,     false, "an integer >= 0" },
   };
   return table[k];
 }

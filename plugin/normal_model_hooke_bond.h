@@ -48,6 +48,7 @@ NORMAL_MODEL(HOOKE_BOND,hooke/bond,20)
 #include "update.h"
 #include "variable.h"
 #include "hooke_bond_parameters.h"
+#include "hooke_bond_scatter.h"
 
 namespace LIGGGHTS {
 namespace ContactModels
@@ -67,7 +68,7 @@ namespace ContactModels
       NormalModelBase(lmp, hsetup, c),
       k_n(NULL), k_t(NULL), gamma_n(NULL), gamma_t(NULL), coeff_frict(NULL),
       strength_n(NULL), strength_t(NULL),
-      factor(1.0), factor_var(-1), bond_form_until(0), forming(false), damping_scale(1.0),
+      factor(1.0), factor_var(-1), h_strength(-1), bond_form_until(0), forming(false), damping_scale(1.0),
       fix_agglomerate(NULL), fix_broken(NULL), fix_intact(NULL),
       fix_broken_tension(NULL), fix_broken_shear(NULL),
       m_min(0.0), kn_max(0.0), kt_max(0.0), gamma_over_sqrt_kn(0.0), zeta_base(0.0), dt_crit_base(0.0)
@@ -89,7 +90,7 @@ namespace ContactModels
 
     void registerSettings(Settings & settings) { keywords.register_all(settings); }
 
-    inline void postSettings(IContactHistorySetup *, ContactModelBase *)
+    inline void postSettings(IContactHistorySetup * hsetup, ContactModelBase *)
     {
       using namespace LIGGGHTS::HookeBond;
       // the bond law has its own tangential and rolling parts: stock ones would act twice
@@ -124,6 +125,19 @@ namespace ContactModels
       opt.roll_factor  = keywords.number[ROLLING_FACTOR];
       opt.twist_factor = keywords.number[TWISTING_FACTOR];
       opt.max_overlap  = keywords.number[MAX_OVERLAP];
+      // bond strength scatter: one factor per bond, drawn at formation, kept in the history
+      opt.weibull_m = keywords.number[STRENGTH_WEIBULL];
+      const double seed = keywords.number[STRENGTH_SEED];
+      if (seed != floor(seed) || seed > 9.0e15) {
+        char buf[256];
+        snprintf(buf, sizeof(buf), "model hooke/bond: bondStrengthSeed %g is not an integer >= 0", seed);
+        error->all(FLERR, buf);
+      }
+      if (opt.weibull_m > 0.0 && opt.weibull_m < 0.5)
+        error->all(FLERR, "model hooke/bond: bondStrengthWeibull below 0.5 makes the strongest bonds more than 100 times "
+                          "the mean strength; use m >= 0.5 (brittle solids: 5-20) or 0 (no scatter)");
+      opt.strength_seed = static_cast<uint64_t>(seed);
+      h_strength = opt.weibull_m > 0.0 ? hsetup->add_history_value("bond_strength_factor", "0") : -1;
 
       fix_broken         = per_atom_counter("brokenBonds");
       fix_intact         = per_atom_counter("intactBonds");
@@ -183,6 +197,7 @@ namespace ContactModels
       // is not visited and its history is dropped. Breaking happens at most at a
       // separation (1 + bondGap + stretch) * radsum; add 2 % of radsum, far more than
       // a pair moves in one step.
+      if (h_strength >= 0) stretch_max *= weibull_max_factor(opt.weibull_m);
       neighbor->register_contact_dist_factor(1.0 + opt.bond_gap + stretch_max + 0.02);
 
       if (factor_var >= 0) {
@@ -296,7 +311,7 @@ namespace ContactModels
 
       int state = static_cast<int>(hist[h_state]);
       if (state != BONDED && update_state && may_form(state, g.r, d))
-        state = form_bond(hist, g.r, d.radsum);
+        state = form_bond(hist, g.r, d);
       if (state != BONDED && !touching) {
         // formation window open but no bond made: a separated unbonded pair
         if (d.contact_flags && state == UNBONDED) *d.contact_flags &= ~CONTACT_NORMAL_MODEL;
@@ -340,10 +355,14 @@ namespace ContactModels
              && r <= (1.0 + opt.bond_gap) * d.radsum && same_agglomerate(d.i, d.j);
     }
 
-    // A new bond: rest length r_i + r_j or the distance at formation, springs unloaded.
-    inline int form_bond(double *hist, double r, double radsum) const
+    // A new bond: rest length r_i + r_j or the distance at formation, springs unloaded,
+    // and (scatter on) its strength factor, drawn from the two atom ids.
+    inline int form_bond(double *hist, double r, const SurfacesCloseData & d) const
     {
+      const double radsum = d.radsum;
       hist[h_state] = BONDED;
+      if (h_strength >= 0)
+        hist[h_strength] = HookeBond::bond_strength_factor(atom->tag[d.i], atom->tag[d.j], opt.weibull_m, opt.strength_seed);
       hist[h_length] = opt.reference_formation ? r : radsum;
       for (int k = 0; k < 3; k++) hist[h_shear + k] = hist[h_roll + k] = 0.0;
       hist[h_twist] = 0.0;
@@ -374,8 +393,9 @@ namespace ContactModels
       double * const shear = &hist[h_shear];
       const double Ft_el = c.kt * norm3(shear);
       const double Fn_el = c.kn * (hist[h_length] - g.r);   // > 0 compression, < 0 tension
-      if (-Fn_el > c.strength_n) return BROKEN_TENSION;      // eq. 4: tension beyond R_NB
-      const bool slip = Ft_el > c.mu * Fn_el + c.strength_t; // eq. 5: beyond mu F_N + R_TB
+      const double w = h_strength >= 0 ? hist[h_strength] : 1.0;   // this bond's strength factor
+      if (-Fn_el > w * c.strength_n) return BROKEN_TENSION;      // eq. 4: tension beyond R_NB
+      const bool slip = Ft_el > c.mu * Fn_el + w * c.strength_t; // eq. 5: beyond mu F_N + R_TB
       if (slip && !opt.shear_yield) return BROKEN_SHEAR;
       f.normal = Fn_el - c.gamman * g.vn;
       elastic_tangential(c.kt, shear, f.tangential);
@@ -609,6 +629,8 @@ namespace ContactModels
     struct Options {
       bool tangential_damping, absolute_damping, damping_follows_factor, reference_formation, healing, shear_yield;
       double bond_gap, roll_factor, twist_factor, max_overlap;
+      double weibull_m;          // Weibull modulus of the bond strengths, 0: none
+      uint64_t strength_seed;
     } opt;
     // temperature factor: a number, or an equal-style variable evaluated every step
     double factor;
@@ -624,6 +646,7 @@ namespace ContactModels
     double damping_scale;   // sqrt(factor) with dampingFollowsTemperature, else 1
     // history offsets
     int h_state, h_shear, h_roll, h_twist, h_length;
+    int h_strength;         // bond strength factor, -1 without scatter
     // per-atom properties
     FixPropertyAtom *fix_agglomerate, *fix_broken, *fix_intact, *fix_broken_tension, *fix_broken_shear;
     // stability limit

@@ -101,10 +101,18 @@ fi
 
 # Sync plugin files by content (keep mtimes of unchanged files so make skips them).
 shopt -s nullglob
+plugin_changed=0
 for f in "$here"/plugin/*.h "$here"/plugin/*.cpp; do
   dst="$tree/src/$(basename "$f")"
-  cmp -s "$f" "$dst" || cp "$f" "$dst"
+  cmp -s "$f" "$dst" || { cp "$f" "$dst"; plugin_changed=1; }
 done
+# make's .d files list the headers a translation unit included when the .d was written; a
+# plugin header added later is missing there, so a change to it alone would recompile
+# nothing. The plugin's headers include each other: when any plugin file changed, mark all
+# of them changed, so every unit that includes one of them (listed in its .d) is rebuilt.
+if [ "$plugin_changed" = 1 ]; then
+  for f in "$here"/plugin/*.h "$here"/plugin/*.cpp; do touch "$tree/src/$(basename "$f")"; done
+fi
 # Plugin files removed from plugin/ since the last build are removed from the copy.
 [ -f "$tree/.plugin-files" ] && while read -r old; do
   [ -e "$here/plugin/$old" ] || { say "removing stale plugin file $old"; rm -f "$tree/src/$old" "$tree/src/Obj_subparticle/${old%.*}".[od]; }

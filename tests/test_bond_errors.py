@@ -25,6 +25,14 @@ def failure(tmp_path: Path, deck: str = "pair_pull.in", preamble: str = "", **va
     ({"pair_extra": "bondGap -0.1"}, "bondGap -0.1 is out of range"),
     ({"pair_extra": "tangential history"}, "remove 'tangential history' from pair_style"),
     ({"dt": 1.0e-5}, "exceeds the stability limit dt_crit"),
+    ({"pair_extra": "rollingStiffnessFactor -0.25"}, "rollingStiffnessFactor -0.25 is out of range; it must be >= 0"),
+    ({"pair_extra": "twistingStiffnessFactor -1"}, "twistingStiffnessFactor -1 is out of range; it must be >= 0"),
+    ({"pair_extra": "maxOverlap 0"}, "maxOverlap 0 is out of range; it must be > 0"),
+    ({"pair_extra": "bondFormUntil 1e3x"}, "keyword bondFormUntil expects a number, got '1e3x'"),
+    ({"pair_extra": "bondStrengthWeibull -2"}, "bondStrengthWeibull -2 is out of range; it must be >= 0"),
+    ({"pair_extra": "bondStrengthWeibull 0.3"}, "bondStrengthWeibull below 0.5"),
+    ({"pair_extra": "bondStrengthWeibull 2 bondStrengthSeed 2.5"}, "bondStrengthSeed 2.5 is not an integer"),
+    ({"pair_extra": "bondStrengthSeed -1"}, "bondStrengthSeed -1 is out of range"),
 ])
 def test_bad_input_is_named(liggghts: Path, tmp_path: Path, variables: dict, message: str) -> None:
     out = failure(tmp_path, **variables)

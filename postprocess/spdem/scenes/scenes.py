@@ -107,6 +107,9 @@ COMMON: dict[str, Param] = {
     "bond_gap": Param(None, "bonds form where distance <= (1 + bond_gap)(r_i + r_j) (default: from the template, else 0.001: touching within 0.1 % of r_i + r_j)", nonneg=True),
     "shear_yield": Param(True, "bonds slip back to F_T = mu F_N beyond the shear limit (eq. 5 read literally, bondShearYield) "
                                "and break only in tension; false: they break in shear too (the model's default)", "bool"),
+    "strength_weibull": Param(0.0, "bond strength scatter: Weibull modulus m of the bonds' R_NB, R_TB factor (unit mean; "
+                                   "bondStrengthWeibull); 0: every bond has R_NB, R_TB", nonneg=True),
+    "strength_seed": Param(1, "seed of the bond strength draw (bondStrengthSeed)", "int", nonneg=True),
     "rolling_factor": Param(0.25, "bond rolling stiffness K_N a^2 x this", nonneg=True),
     "twisting_factor": Param(0.5, "bond twisting stiffness K_T a^2 x this", nonneg=True),
     "seed": Param(1, "random seed index (insertion positions, orientations)", "int", nonneg=True),
@@ -184,6 +187,7 @@ class Scene:
             factor=f, factor_source=fsrc, temperature=v["temperature"],
             restitution=v["restitution"], gamman=gamman, zeta=P.damping_ratio(v["restitution"]),
             rolling_factor=v["rolling_factor"], twisting_factor=v["twisting_factor"], shear_yield=v["shear_yield"],
+            strength_weibull=v["strength_weibull"], strength_seed=v["strength_seed"],
             seeds=seeds(v["seed"]), skin=0.2 * mat.r_sub, wall_factor=1.0,
             extra=dict(gravity=False, walls=False), effects_all=v["effects_all"], processors="",
             dt_crit=P.dt_limit(mat, f, P.damping_ratio(v["restitution"])),
@@ -201,6 +205,11 @@ class Scene:
             ctx["effects"]["everything on"] = "comparison deck: + gravity, box walls, dump and thermo every 100 steps"
         ctx.setdefault("dump_every", 0)
         ctx.setdefault("restart_every", 0)
+        if 0.0 < v["strength_weibull"] < 0.5:
+            raise SceneError("strength_weibull", f"must be 0 (no scatter) or >= 0.5, got {v['strength_weibull']:g}")
+        if v["strength_weibull"] > 0 and "bonds" in ctx["effects"]:
+            ctx["effects"]["bonds"] += (f"; strengths scattered: R_NB, R_TB times a Weibull factor (modulus {g(v['strength_weibull'])}, "
+                                        f"unit mean, seed {v['strength_seed']}) drawn per bond")
         if v["shear_yield"] and "bonds" in ctx["effects"]:
             ctx["effects"]["bonds"] += "; beyond mu F_N + R_TB a bond slips back to mu F_N and holds (bondShearYield): only tension breaks it"
         shown = OrderedDict()
