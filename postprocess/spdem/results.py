@@ -24,6 +24,7 @@ from .stress_strain import (
     plateau_stress,
     yield_stress,
 )
+from .errors import SpdemInputError
 from .targets import PAPER, PaperTargets
 
 __all__ = [
@@ -78,16 +79,23 @@ def analyse_tensile(
     e = np.asarray(strain, dtype=np.float64)
     s = np.asarray(stress, dtype=np.float64)
     smax, emax = max_stress(e, s)
+
+    def yield_or_none(**kw: object) -> YieldPoint | None:
+        try:
+            return yield_stress(e, s, **kw)
+        except SpdemInputError:      # too few samples before the curve rises: no initial line
+            return None
+
     return TensileResult(
         strain=e,
         stress=s,
-        yield_point=yield_stress(e, s, method="offset"),
+        yield_point=yield_or_none(method="offset"),
         max_stress=smax,
         strain_at_max=emax,
         elongation=elongation_at_failure(e, s, failure_fraction),
         coordination=coordination,
         broken_bonds=broken_bonds,
-        linear_limit=yield_stress(e, s, method="deviation", deviation=linear_deviation),
+        linear_limit=yield_or_none(method="deviation", deviation=linear_deviation),
     )
 
 

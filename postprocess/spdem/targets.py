@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-__all__ = ["PaperTargets", "PAPER"]
+__all__ = ["ACCEPTANCE", "PaperTargets", "PAPER"]
 
 
 @dataclass(frozen=True)
@@ -30,6 +30,9 @@ class PaperTargets:
     compression_plateau_stress: float = 5.5e5
     compression_coordination: float = 5.27
     compression_radius: float = 0.0075
+    # "the shape stays whole" at 40 % strain, read as: its largest bonded cluster holds at
+    # least this fraction of the sub-particles (the project's reading, not a paper number)
+    compression_whole_fraction: float = 0.9
     # Packed bed (sections 2.3, 4).
     bed_n_agglomerates: int = 136
     bed_agglomerate_radius: float = 5.5e-3
@@ -52,3 +55,16 @@ class PaperTargets:
 
 #: The values of the paper.
 PAPER = PaperTargets()
+
+#: Tolerances of the reproduction (the project's acceptance targets, not the paper's):
+#: relative for stresses (a fraction of the paper's value), absolute for strains and
+#: porosity, a one-sided margin below the whole-sphere fraction.
+ACCEPTANCE = {
+    "tensile_max": 0.10,
+    "tensile_strain_at_max": 0.005,
+    "tensile_yield": 0.30,
+    "tensile_elongation": 0.02,
+    "compression_plateau": 0.10,
+    "compression_whole": 0.05,
+    "bed_initial_porosity": 0.02,
+}

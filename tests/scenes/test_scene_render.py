@@ -141,8 +141,10 @@ def test_deposited_copies_do_not_overlap(bed_dir):
 def test_bed_compression_load_and_no_load(bed_dir, tmp_path):
     loaded, ctx = render_text("bed_compression", {"bed": str(bed_dir), "load": 1.4}, tmp_path / "a")
     unloaded, _ = render_text("bed_compression", {"bed": str(bed_dir), "load": 0}, tmp_path / "b")
-    assert has(loaded, r"mesh/surface/stress/servo") and has(loaded, r"target_val -%s" % re.escape(f"{1.4e3 * ctx['a_cyl']:.6g}"))
-    assert not has(unloaded, r"servo") and not has(unloaded, r"plate\.stl|mesh/surface")
+    # the plate: a mesh moved by the load's dynamics (move/mesh linear/variable), loaded with W = P A
+    assert has(loaded, r"mesh/surface/stress file plate\.stl") and has(loaded, r"move/mesh mesh plate linear/variable")
+    assert has(loaded, r"variable\s+ferr equal f_plate\[3\]-%s$" % re.escape(f"{1.4e3 * ctx['a_cyl']:.6g}"))
+    assert not has(unloaded, r"plate\.stl|mesh/surface|move/mesh")
     for t in (loaded, unloaded):
         assert has(t, r"\bgravity\b") and has(t, r"temperatureFactor v_Tfactor")
         assert has(t, r"variable\s+Tfactor equal .*exp\(") and not has(t, r"^dump\s")

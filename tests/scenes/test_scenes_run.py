@@ -158,7 +158,16 @@ def test_loaded_plate_goes_down_and_stops(small_bed, tmp_path):
     assert np.ptp(t["porosity"][last]) < 0.003 * 2
     assert t["porosity"][-1] < t["porosity"][0]
     force = 3.0e3 * np.pi * 0.014**2
-    assert np.mean(t["plate_force"][last]) == pytest.approx(force, rel=0.25), "the servo holds the load"
+    # the load is the load: the plate force averaged over every step of the loaded phase (each
+    # row is the mean of its interval) is W within 5 % (momentum: the plate starts and ends at rest)
+    loaded = t["time_load"] > 0
+    assert np.mean(t["plate_force"][loaded]) == pytest.approx(force, rel=0.05)
+    assert np.all(t["plate_force_rms"][loaded] >= 0)
+    # time zero is contact: the plate is laid on the bed's highest sub-particle, so the first
+    # row's porosity is the ramped bed's (the same eq. 6 height: the highest top)
+    from spdem.scenes.analysis import read_bed_load
+    ramped = words(out, "RAMPED")
+    assert read_bed_load(tmp_path)["porosity"][0] == pytest.approx(ramped["porosity"], abs=0.003)
     ramp = read_table(tmp_path / "ramp.txt")
     # the ramp: ln f linear in the step, through f = 1 at step 0, down to about 0.015
     slope = np.log(ramp["factor"][:-1]) / ramp["step"][:-1]

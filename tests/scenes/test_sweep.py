@@ -69,3 +69,30 @@ def test_cli_sweep_dry_run_makes_the_grid(tmp_path):
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert len(list(tmp_path.glob("*/in.agglomerate"))) == 4
+
+
+def test_bed_sweep_ramps_once_per_temperature_and_branches_every_load(liggghts, tmp_path):
+    """A bed_compression sweep from a settled bed: one softening ramp (bed_ramp) per
+    temperature, run first; every load of that temperature, load 0 included, starts from
+    the ramp's end state without a ramp of its own, at the ramped bed's porosity."""
+    from spdem.scenes.runner import render_stages
+    from spdem.scenes.analysis import read_bed_load
+    bed = render("bed_generation", {"n_agg": 6, "cyl_radius": 0.012, "cyl_height": 0.06, "check_time": 0.002,
+                                    "max_time": 0.2, "restart_time": 0.0}, tmp_path / "bed").parent
+    assert run_dir(bed).ok
+    quick = {"ramp_time": 0.002, "steady_window": 0.008, "min_time": 0.004, "max_time": 0.02, "steady_tol": 0.01,
+             "restart_time": 0.0, "dump_final": False}
+    stages = render_stages("bed_compression", {"bed": str(bed), **quick}, {"temperature": [39.0], "load": [0.0, 2.0]},
+                           tmp_path / "sweep")
+    assert [[d.name for d in st] for st in stages] == [["ramp_temperature39"], ["temperature39_load0", "temperature39_load2"]]
+    for st in stages:
+        assert all(r.ok for r in run_many(st, progress=False))
+    ramp = stages[0][0]
+    softened = {ln.split()[i]: ln.split()[i + 1] for ln in (ramp / "run.out").read_text().splitlines()
+                if ln.startswith("SOFTENED") for i in range(1, len(ln.split()) - 1, 2)}
+    for d in stages[1]:
+        man = json.loads((d / "manifest.json").read_text())
+        assert man["context"]["nramp"] == 0 and "../ramp_temperature39/softened.restart" in (d / "in.bed_compression").read_text()
+        t = read_bed_load(d)
+        assert t["time_load"][0] == 0.0
+        assert t["porosity"][0] == pytest.approx(float(softened["porosity"]), abs=0.003)

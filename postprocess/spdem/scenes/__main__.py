@@ -104,26 +104,48 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
-    from .runner import render_sweep, run_many, summary
+    from .runner import render_stages, run_many, summary
     base = _pairs(args.set, "set")
     vary = _parse_vary_values(args.scene, _vary(args.vary))
-    dirs = render_sweep(args.scene, base, vary, Path(args.out))
-    print(f"{len(dirs)} run directories under {args.out}")
+    stages = render_stages(args.scene, base, vary, Path(args.out))
+    print(f"{sum(len(s) for s in stages)} run directories under {args.out}"
+          + (f" in {len(stages)} stages (softening ramps first, then the loads branching from them)" if len(stages) > 1 else ""))
     if args.dry_run:
-        for d in dirs:
-            print(f"  {d}")
+        for st in stages:
+            for d in st:
+                print(f"  {d}")
         return 0
-    res = run_many(dirs, nprocs=args.np, jobs=args.jobs, timeout=args.timeout, desc=f"{args.scene} sweep")
+    res = []
+    for k, st in enumerate(stages):
+        res += run_many(st, nprocs=args.np, jobs=args.jobs, timeout=args.timeout,
+                        desc=f"{args.scene} sweep" + (f" (stage {k + 1}/{len(stages)})" if len(stages) > 1 else ""))
+        if any(not r.ok for r in res):
+            break
     print(summary(res))
     return 0 if all(r.ok for r in res) else 1
 
 
 def cmd_templates(args: argparse.Namespace) -> int:
-    from .pipeline import make_templates
-    made = make_templates(args.scale, Path(args.work), nprocs=args.np, jobs=args.jobs,
-                          sub_per_radius=args.sub_per_radius, install=not args.no_install)
+    from .pipeline import make_smooth_templates, make_templates
+    if args.structure == "smooth":
+        made = make_smooth_templates(args.scale, sub_per_radius=args.sub_per_radius, install=not args.no_install,
+                                     out=Path(args.work), seed=args.seed, shell_fill=args.shell_fill,
+                                     envelope=args.envelope)
+    else:
+        made = make_templates(args.scale, Path(args.work), nprocs=args.np, jobs=args.jobs,
+                              sub_per_radius=args.sub_per_radius, install=not args.no_install)
     for name, m in made.items():
         print(f"{name}: {json.dumps(m)}")
+    return 0
+
+
+def cmd_calibrate(args: argparse.Namespace) -> int:
+    from .calibrate import calibrate
+    out = Path(args.out or f"results/calibrate/{args.set_out}")
+    s = calibrate(args.set_out, args.resolution, args.trials, out, jobs=args.jobs, seed=args.seed,
+                  bed=not args.no_bed, envelope=args.envelope, progress=not args.no_progress)
+    print(f"set {s['set']}: best trial {s['best_trial']} of {s['trials']}, score {s['score']:.3g}; "
+          f"table {out / 'trials.md'}, plot {out / 'trials.png'}")
     return 0
 
 
@@ -199,7 +221,25 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--np", type=int, default=1)
     p.add_argument("--jobs", type=int, default=2)
     p.add_argument("--no-install", action="store_true", help="do not copy into templates/agglomerates/")
+    p.add_argument("--structure", default="packed", choices=("packed", "smooth"),
+                   help="packed: the agglomerate scene's body-force packing (LIGGGHTS); smooth: a shell on R - r_i "
+                        "and a random interior (spdem.scenes.envelope, Python only)")
+    p.add_argument("--seed", type=int, default=1, help="smooth: random seed of the construction")
+    p.add_argument("--shell-fill", type=float, default=1.0, help="smooth: fraction of the densest shell (0, 1]")
+    p.add_argument("--envelope", type=float, default=0.0, help="smooth: the shell's tops at R + this many r_i (coarse resolutions)")
     p.set_defaults(func=cmd_templates)
+
+    p = sub.add_parser("calibrate", help="fit a parameter set at a resolution to the paper's numbers (optuna, resumable)")
+    p.add_argument("--set-out", required=True, help="name of the set written to sets/NAME.toml")
+    p.add_argument("--resolution", type=float, required=True, help="sub-particle radii per agglomerate radius (10: the paper's)")
+    p.add_argument("--trials", type=int, default=150, help="trials of the bond-parameter study (in all, counting resumed ones)")
+    p.add_argument("--jobs", type=int, default=2, help="trials at the same time (one core each)")
+    p.add_argument("--out", default=None, help="study folder (default results/calibrate/NAME): study.db, trials/, tables, plot")
+    p.add_argument("--seed", type=int, default=1, help="sampler seed")
+    p.add_argument("--envelope", type=float, default=None, help="skip the bed stage: use this envelope offset (r_i)")
+    p.add_argument("--no-bed", action="store_true", help="skip the bed stage (envelope 0)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=cmd_calibrate)
 
     p = sub.add_parser("effects", help="wall-time ratio of a scene's deck against its 'everything on' deck")
     p.add_argument("--out", required=True)

@@ -126,19 +126,35 @@ def bed_numbers(d: Path) -> dict[str, Any]:
         atoms=int(float(b.get("atoms", t["atoms"][-1]))), n_agg=man["context"]["n_agg"]))
 
 
+def read_bed_load(d: Path) -> dict[str, np.ndarray]:
+    """The loaded phase of a bed_compression run: its table with the time-zero row (the
+    deck's LOAD_START line: the bed as the load finds it) put first."""
+    t = read_table(Path(d) / "bed_compression.txt")
+    start = _line(_run_text(Path(d)), "LOAD_START")
+    if start and (not len(t["time_load"]) or t["time_load"][0] > float(start["time_load"])):
+        row = {k: float(start[k]) if k in start else (0.0 if k.startswith("plate_force") else np.nan) for k in t}
+        t = {k: np.concatenate([[row[k]], v]) for k, v in t.items()}
+    return t
+
+
 def bed_case(d: Path) -> dict[str, Any] | None:
     if not (d / "bed_compression.txt").is_file():
         return None
     man = json.loads((d / "manifest.json").read_text())
     p = man["parameters"]
-    t = read_table(d / "bed_compression.txt")
+    t = read_bed_load(d)
     text = _run_text(d)
     ramp = read_table(d / "ramp.txt") if (d / "ramp.txt").is_file() else None
     steady = "STEADY porosity stopped changing" in text
-    initial = float(ramp["porosity"][0]) if ramp is not None and len(ramp["porosity"]) else float(t["porosity"][0])
+    loaded = t["time_load"] > 0
+    force = float(man["context"].get("force", 0.0))
+    mean_force = float(np.mean(t["plate_force"][loaded])) if force > 0 and np.any(loaded) else None
+    rms = (float(np.sqrt(np.mean(t["plate_force_rms"][loaded] ** 2 + (t["plate_force"][loaded] - mean_force) ** 2)))
+           if mean_force is not None and "plate_force_rms" in t else None)
     return dict(temperature=float(p["temperature"]), load=float(p["load"]), dir=str(d), table=t, ramp=ramp,
-                steady=steady, initial=initial, final=float(t["porosity"][-1]), time=float(t["time_load"][-1]),
-                broken=float(t["broken"][-1]), factor=man["context"]["factor"], done=(d / "done.json").is_file())
+                steady=steady, initial=float(t["porosity"][0]), final=float(t["porosity"][-1]), time=float(t["time_load"][-1]),
+                broken=float(t["broken"][-1]), factor=man["context"]["factor"], done=(d / "done.json").is_file(),
+                force=force, mean_force=mean_force, force_rms=rms)
 
 
 def _fmt(x: Any, unit: str = "", digits: int = 3) -> str:

@@ -128,8 +128,12 @@ class Material:
         return d
 
 
-def material(scale: str = "reduced", sub_per_radius: float | None = None, kt_ratio: float = 2.0 / 7.0) -> Material:
-    """Table 1 at the paper's scale or rescaled to coarser sub-particles (see module doc)."""
+def material(scale: str = "reduced", sub_per_radius: float | None = None, kt_ratio: float = 2.0 / 7.0,
+             kn: float | None = None, rnb: float | None = None, rtb: float | None = None,
+             mu: float | None = None) -> Material:
+    """Table 1 at the paper's scale or rescaled to coarser sub-particles (see module doc);
+    ``kn``, ``rnb``, ``rtb``, ``mu`` (at 30 C) replace the rule's values where given (a
+    calibrated parameter set)."""
     if scale not in ("paper", "reduced"):
         raise SceneError("scale", f"must be 'paper' or 'reduced', got {scale!r}")
     if scale == "paper":
@@ -144,10 +148,16 @@ def material(scale: str = "reduced", sub_per_radius: float | None = None, kt_rat
         raise SceneError("kt_ratio", f"must be in (0, 1] (K_T / K_N), got {kt_ratio:g}")
     r_sub = PAPER_R_AGG / spr
     s = r_sub / PAPER_R_SUB
-    kn = PAPER_KN * s
+    for name, value in (("kn", kn), ("rnb", rnb), ("rtb", rtb)):
+        if value is not None and not value > 0:
+            raise SceneError(name, f"must be > 0, got {value:g}")
+    if mu is not None and not mu >= 0:
+        raise SceneError("mu", f"must be >= 0, got {mu:g}")
+    kn = PAPER_KN * s if kn is None else float(kn)
     return Material(scale=scale, sub_per_radius=spr, r_sub=r_sub, density=PAPER_DENSITY,
-                    kn=kn, kt=kt_ratio * kn, rnb=PAPER_RNB * s**2, rtb=PAPER_RTB * s**2,
-                    mu=PAPER_MU, length_factor=s)
+                    kn=kn, kt=kt_ratio * kn, rnb=PAPER_RNB * s**2 if rnb is None else float(rnb),
+                    rtb=PAPER_RTB * s**2 if rtb is None else float(rtb),
+                    mu=PAPER_MU if mu is None else float(mu), length_factor=s)
 
 
 def gamman_for_restitution(e: float, kn: float, mass: float) -> float:

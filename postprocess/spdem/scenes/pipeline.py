@@ -87,6 +87,43 @@ def make_templates(scale: str, work: Path, nprocs: int = 1, jobs: int = 2, sub_p
     return made
 
 
+def make_smooth_templates(scale: str, sub_per_radius: float | None = None, install: bool = True,
+                          out: Path | None = None, seed: int = 1, shell_fill: float = 1.0,
+                          names: list[str] | None = None, envelope: float = 0.0) -> dict[str, dict]:
+    """The smooth-envelope templates (spdem.scenes.envelope): shell on R - r_i, random
+    interior, the paper's sub-particle counts (packing fraction 0.5) and coordinations."""
+    import math
+    import numpy as np
+    from . import params as P
+    from .envelope import smooth_agglomerate
+    from .spheres import write_spheres
+    mat = P.material(scale, sub_per_radius)
+    made = {}
+    for name, spec in TEMPLATE_SPECS.items():
+        if names and name not in names:
+            continue
+        shape, radius, length = spec["shape"], spec["radius"], spec.get("length", 0.0)
+        vol = 4.0 / 3.0 * math.pi * radius**3 if shape == "sphere" else math.pi * radius**2 * length
+        n = P.sub_particles_for(vol, mat.r_sub, 0.5)
+        a = smooth_agglomerate(shape, radius, mat.r_sub, n, length, seed=seed, shell_fill=shell_fill, envelope=envelope)
+        xyz = a.xyz - a.xyz.mean(0) if shape == "cylinder" else a.xyz
+        dst = (library_template(scale, shape, radius, sub_per_radius if scale == "reduced" else None, "smooth")
+               if install else Path(out or ".") / f"{name}.txt")
+        dst.parent.mkdir(parents=True, exist_ok=True)
+        r = np.full(len(xyz), mat.r_sub)
+        write_spheres(dst, xyz, r, [
+            f"# spdem agglomerate template: {shape}, {scale} scale, radius {radius:g} m"
+            + (f", length {length:g} m" if shape == "cylinder" else "") + f", r_i {mat.r_sub:g} m",
+            f"# sub-particles {len(xyz)} nominal packing fraction 0.5 bondGap {a.bond_gap:.6g} coordination {a.coordination:.6g}",
+            f"# x y z r (m), centre of mass at the origin{', axis along x' if shape == 'cylinder' else ''}; "
+            f"structure smooth: shell of {a.n_shell} with tops at R + {envelope:g} r_i (shell_fill {shell_fill:g}), random interior, seed {seed} "
+            "(python -m spdem.scenes templates --structure smooth)"])
+        m = measure(xyz, r, shape, a.bond_gap, None, radius, length if shape == "cylinder" else None).as_dict()
+        m.update(bond_gap=a.bond_gap, n_shell=a.n_shell, envelope=envelope, template=str(dst))
+        made[name] = m
+    return made
+
+
 def effects_saving(out: Path, scene: str = "tensile", repeats: int = 2, nprocs: int = 1,
                    values: dict | None = None) -> dict[str, Any]:
     """Wall time of the scene's deck against its 'everything on' deck (effects_all=true),

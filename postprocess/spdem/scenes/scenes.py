@@ -28,6 +28,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
 
+import numpy as np
+
 from . import params as P
 from .errors import SceneError
 from .spheres import read_spheres
@@ -96,12 +98,18 @@ class Param:
 
 
 COMMON: dict[str, Param] = {
+    "set": Param(None, "parameter set: a name in sets/ (e.g. paper, reduced5) or a set file; its values are the "
+                       "defaults of every other parameter and the templates (spdem.scenes.psets)", "str"),
     "scale": Param("reduced", "paper: Table 1 sizes; reduced: coarser sub-particles, stiffness and strength rescaled", "choice", ("paper", "reduced")),
     "sub_per_radius": Param(None, "reduced scale: agglomerate radius (5.5 mm) / sub-particle radius (default 5)", positive=True),
     "temperature": Param(30.0, "temperature (C): Table 2 at 30/35/37/39 C, else the fit ln f = -0.52 (T - 31)", unit="C"),
     "allow_extrapolation": Param(False, "allow temperatures outside [30, 39] C (fit extrapolated)", "bool"),
     "restitution": Param(0.5, "normal restitution coefficient of a sub-particle pair (sets gamman)", positive=True),
     "kt_ratio": Param(2.0 / 7.0, "K_T / K_N", positive=True),
+    "kn": Param(None, "K_N at 30 C (N/m; default: Table 1, rescaled to the scale)", positive=True, unit="N/m"),
+    "rnb": Param(None, "R_NB at 30 C (N; default: Table 1, rescaled to the scale)", positive=True, unit="N"),
+    "rtb": Param(None, "R_TB at 30 C (N; default: Table 1, rescaled to the scale)", positive=True, unit="N"),
+    "mu": Param(None, "sliding friction mu at 30 C (default: Table 1, 0.04)", nonneg=True),
     "dt_factor": Param(0.1, "time step / sqrt(m_min/k_max) (the model refuses > 0.3 exp(-2.6 zeta): 0.17 with restitution 0.5, 0.12 with 0.3)", positive=True),
     "timestep": Param(None, "explicit time step (s), checked against the stability limit", positive=True, unit="s"),
     "bond_gap": Param(None, "bonds form where distance <= (1 + bond_gap)(r_i + r_j) (default: from the template, else 0.001: touching within 0.1 % of r_i + r_j)", nonneg=True),
@@ -120,10 +128,14 @@ COMMON: dict[str, Param] = {
 DEFAULT_GAP = {"paper": 0.001, "reduced": 0.001}
 
 
-def library_template(scale: str, shape: str, radius: float, spr: float | None = None) -> Path:
-    """Path of the shipped sphere file for a scale and shape (templates/agglomerates/)."""
+def library_template(scale: str, shape: str, radius: float, spr: float | None = None, structure: str = "packed") -> Path:
+    """Path of the shipped sphere file for a scale, shape and structure (templates/agglomerates/):
+    ``packed`` (the agglomerate scene's body-force packing) or ``smooth`` (spdem.scenes.envelope)."""
     tag = "paper" if scale == "paper" else f"reduced{(spr or 5.0):g}"
-    return LIBRARY / f"{shape}_{tag}_R{radius * 1e3:g}mm.txt"
+    if structure not in ("packed", "smooth"):
+        raise SceneError("structure", f"must be packed or smooth, got {structure!r}")
+    suffix = "" if structure == "packed" else "_smooth"
+    return LIBRARY / f"{shape}_{tag}{suffix}_R{radius * 1e3:g}mm.txt"
 
 
 def next_prime(n: int) -> int:
@@ -167,19 +179,26 @@ class Scene:
         return d
 
     def resolve(self, given: dict[str, Any]) -> dict[str, Any]:
-        """Defaults plus given values, each parsed and checked; unknown names refused."""
+        """Defaults (the parameter set's where one is named) plus given values, each
+        parsed and checked; unknown names refused."""
         spec = self.all_params()
         unknown = sorted(set(given) - set(spec))
         if unknown:
             raise SceneError(unknown[0], f"unknown parameter for scene '{self.name}' (known: {', '.join(sorted(spec))})")
+        defaults = {k: p.default for k, p in spec.items()}
+        name = given.get("set") or spec["set"].default
+        if name:
+            from .psets import load_set
+            for k, val in load_set(str(name)).scene_values(self.name, set(spec)).items():
+                defaults[k] = spec[k].parse(k, val)
         out = {}
         for k, p in spec.items():
-            out[k] = p.parse(k, given[k]) if k in given else p.default
+            out[k] = p.parse(k, given[k]) if k in given else defaults[k]
         return out
 
     # common part of the context
     def base(self, v: dict[str, Any]) -> dict[str, Any]:
-        mat = P.material(v["scale"], v["sub_per_radius"], v["kt_ratio"])
+        mat = scene_material(v)
         f, fsrc = P.temperature_factor(v["temperature"], v["allow_extrapolation"])
         gamman = P.gamman_for_restitution(v["restitution"], mat.kn, mat.mass)
         ctx: dict[str, Any] = dict(
@@ -191,6 +210,7 @@ class Scene:
             seeds=seeds(v["seed"]), skin=0.2 * mat.r_sub, wall_factor=1.0,
             extra=dict(gravity=False, walls=False), effects_all=v["effects_all"], processors="",
             dt_crit=P.dt_limit(mat, f, P.damping_ratio(v["restitution"])),
+            parameter_set=parameter_set_record(v),
         )
         ctx["dt"] = P.choose_timestep(mat, f, v["dt_factor"], v["timestep"], zeta=ctx["zeta"])
         return ctx
@@ -239,10 +259,27 @@ def _steps(t: float, dt: float) -> int:
     return max(1, int(math.ceil(t / dt - 1e-9)))
 
 
+def scene_material(v: dict[str, Any]) -> P.Material:
+    """The sub-particle material of resolved scene values (scale, resolution, K_T/K_N and any
+    K_N, R_NB, R_TB, mu a parameter set or the user gave)."""
+    return P.material(v["scale"], v["sub_per_radius"], v["kt_ratio"], kn=v["kn"], rnb=v["rnb"], rtb=v["rtb"], mu=v["mu"])
+
+
+def parameter_set_record(v: dict[str, Any]) -> dict | None:
+    if not v.get("set"):
+        return None
+    from .psets import load_set
+    return load_set(str(v["set"])).record()
+
+
 def _template_for(v: dict[str, Any], shape: str, radius: float, param: str = "template"):
-    path = v.get(param) or library_template(v["scale"], shape, radius, v["sub_per_radius"] if v["scale"] == "reduced" else None)
+    path = v.get(param)
+    if not path and v.get("set"):
+        from .psets import load_set
+        path = load_set(str(v["set"])).template(shape, radius)
+    path = path or library_template(v["scale"], shape, radius, v["sub_per_radius"] if v["scale"] == "reduced" else None)
     sf = read_spheres(Path(path), param)
-    mat = P.material(v["scale"], v["sub_per_radius"], v["kt_ratio"])
+    mat = scene_material(v)
     rs = float(sf.r.max())
     if abs(rs - mat.r_sub) > 1e-6 * mat.r_sub or abs(float(sf.r.min()) - mat.r_sub) > 1e-6 * mat.r_sub:
         raise SceneError(param, f"{path}: sub-particle radius {rs:g} m does not match the {v['scale']} scale "
@@ -419,6 +456,8 @@ class Compression(Scene):
         "strain_max": Param(0.45, "run until this engineering strain (>= 0.4)", positive=True),
         "output_strain": Param(0.002, "table/thermo interval in strain", positive=True),
         "dump_strains": Param([0.0, 0.1, 0.2, 0.3, 0.4], "strains at which a frame is written (Figure 6); empty: none", "floats", nonneg=True),
+        "bond_frames": Param(True, "with every frame, the bonded pairs (bonds.compression_e*): the largest bonded cluster, "
+                                   "i.e. whether the sphere is whole", "bool"),
     }
 
     def context(self, v, rundir=None):
@@ -446,7 +485,7 @@ class Compression(Scene):
             spheres="agglomerate.txt", nspheres=sf.n, radius=R, area0=math.pi * R**2, height0=H0,
             gap0=gap0, box=[-side, side, -side, side, -zside, zside], ntypes=2, bond_gap=_gap(v, sf),
             plate_speed=vp, nsteps=nsteps, strain_max=v["strain_max"], out_every=out_every,
-            dumps=list(zip(dumps, dump_steps)), wall_factor=ctx["factor"],
+            dumps=list(zip(dumps, dump_steps)), wall_factor=ctx["factor"], bond_frames=v["bond_frames"],
             inputs={"agglomerate.txt": sf.path, "plate.stl": lambda p, h=half_plate: write_plate(p, h)},
             template_coordination=sf.header.get("coordination"), template_path=str(sf.path),
         )
@@ -458,7 +497,8 @@ class Compression(Scene):
             ("loading", f"constant strain rate: each plate at {g(vp)} m/s"),
             ("damping", f"contact damping (restitution {g(v['restitution'])})"),
             ("outputs", f"table compression.txt and thermo every {out_every} steps: plate forces, gap, strain, stress, broken bonds; "
-                        "frames at strains " + (", ".join(g(s) for s in dumps) or "none")),
+                        "frames at strains " + (", ".join(g(s) for s in dumps) or "none")
+                        + (" with the bonded pairs" if v["bond_frames"] and dumps else "")),
             ("restart", "none (short run)"),
         ])
         ctx = self.finish(ctx, v, out_every)
@@ -551,6 +591,13 @@ class BedGeneration(Scene):
             from .packing import deposit_bed
             from .spheres import support_radius
             a = support_radius(sf.xyz, sf.r)
+            # a smooth envelope (support radius within 2 % of the bounding one): the deposit's
+            # spheres take the bounding radius, so that the copies placed on them clear each
+            # other at once (rough templates interlock: they take the mean support radius)
+            c = sf.xyz.mean(0)
+            rbound = float((np.linalg.norm(sf.xyz - c, axis=1) + sf.r).max())
+            if a >= 0.98 * rbound:
+                a = 1.003 * rbound
             seed = ctx["seeds"][0]
 
             def write_data(path, sf=sf, a=a, seed=seed, box=box):
@@ -595,16 +642,21 @@ class BedGeneration(Scene):
 
 
 class BedCompression(Scene):
+    ramp_only = False
     name = "bed_compression"
     title = "packed bed softened to a temperature's set and loaded on its top surface (paper section 4)"
     template = "bed_compression.in.j2"
     params = {
-        "bed": Param(None, "bed_generation run directory (manifest.json; bed.restart once it ran)", "path"),
+        "bed": Param(None, "bed_generation run directory, or a bed_ramp one (the bed softened already: no ramp here)", "path"),
         "load": Param(1.4, "pressure on the top surface (kPa); 0: no plate, the bed under its own weight", nonneg=True, unit="kPa"),
         "ramp_time": Param(0.005, "time of the ramp from 30 C to the temperature (linear in T, log-linear in f) (s)", positive=True, unit="s"),
-        "vel_max": Param(0.1, "servo: largest plate speed (m/s)", positive=True, unit="m/s"),
-        "kp": Param(5.0, "servo: proportional gain (velocity vel_max at kp x relative force error 1)", positive=True),
-        "plate_gap": Param(2e-4, "plate starts this far above the highest sub-particle (m)", positive=True, unit="m"),
+        "vel_max": Param(1.0, "plate: largest speed (m/s; far above the bed's compaction rate, it only guards against runaway)", positive=True, unit="m/s"),
+        "plate_mass": Param(None, "plate: the mass M it moves with under the load W and the bed's force (kg; default: "
+                                  "0.1 of the bed's mass)", positive=True, unit="kg"),
+        "plate_tau": Param(0.0, "plate: force-rate damping time tau (s): M dv/dt = F - W + tau dF/dt; the loaded phase's mean "
+                                "force is then W within tau W / t (default 0: a plain mass, measured best: docs/validation.md)",
+                           nonneg=True, unit="s"),
+        "plate_gap": Param(0.0, "plate starts this far above the highest sub-particle top (m; 0: touching, time zero is contact)", nonneg=True, unit="m"),
         "steady_window": Param(0.02, "steady state: porosity range over this trailing time (s)", positive=True, unit="s"),
         "steady_tol": Param(0.002, "steady state: porosity change tolerance over the window", positive=True),
         "min_time": Param(0.02, "no steady state before this time after the load is applied (s)", nonneg=True, unit="s"),
@@ -614,22 +666,33 @@ class BedCompression(Scene):
         "dump_final": Param(True, "write the final frame (pictures, Figures 9-10)", "bool"),
     }
     defaults_override = {"temperature": 35.0, "restitution": BED_RESTITUTION}
+    # the material the bed was made of: taken from the bed unless given (then it must agree)
+    INHERITED = ("set", "scale", "sub_per_radius", "kt_ratio", "kn", "rnb", "rtb", "mu", "restitution",
+                 "rolling_factor", "twisting_factor", "shear_yield", "strength_weibull", "strength_seed")
+
+    def resolve(self, given: dict[str, Any]) -> dict[str, Any]:
+        bed = given.get("bed")
+        man = Path(str(bed)) / "manifest.json" if bed else None
+        if man is not None and man.is_file():
+            bp = json.loads(man.read_text()).get("parameters", {})
+            given = {**{k: bp[k] for k in self.INHERITED if k in bp and bp[k] is not None and k not in given}, **given}
+        return super().resolve(given)
 
     def context(self, v, rundir=None):
         ctx = self.base(v)
         mat = ctx["mat"]
         if v["bed"] is None:
-            raise SceneError("bed", "give the bed_generation run directory (bed=DIR)")
+            raise SceneError("bed", "give the bed_generation (or bed_ramp) run directory (bed=DIR)")
         bed = Path(v["bed"])
         man = bed / "manifest.json"
         if not man.is_file():
             raise SceneError("bed", f"{man} does not exist: render (and run) bed_generation into {bed} first")
         bm = json.loads(man.read_text())
-        if bm.get("scene") != "bed_generation":
-            raise SceneError("bed", f"{man} is not a bed_generation run (scene {bm.get('scene')!r})")
+        if bm.get("scene") not in ("bed_generation", "bed_ramp"):
+            raise SceneError("bed", f"{man} is not a bed_generation or bed_ramp run (scene {bm.get('scene')!r})")
         bp = bm["parameters"]
-        for k in ("scale", "sub_per_radius", "kt_ratio"):
-            if bp.get(k) != v[k] and not (k == "sub_per_radius" and bp.get(k) is None and v[k] is None):
+        for k in ("scale", "sub_per_radius", "kt_ratio", "kn", "rnb", "rtb", "mu"):
+            if bp.get(k) != v[k] and not (bp.get(k) is None and v[k] is None):
                 raise SceneError(k, f"{v[k]!r} differs from the bed's {bp.get(k)!r} ({man}); the bed fixes it")
         bctx = bm["context"]
         f_t = ctx["factor"]
@@ -642,31 +705,41 @@ class BedCompression(Scene):
         dt2 = P.choose_timestep(mat, f_t, v["dt_factor"], v["timestep"], zeta=z) if v["dt_follows_factor"] else dt1
         ctx["dt"], ctx["dt2"] = dt1, dt2
         ctx["dt_crit"] = P.dt_limit(mat, f_hi, z)
-        nramp = 0 if math.isclose(f_b, f_t, rel_tol=1e-9) else _steps(v["ramp_time"], dt1)
         window = v["steady_window"]
         check_time = window / 4.0
         check = _steps(check_time, dt2)
-        restart_src = bed / "bed.restart"
-        if restart_src.is_file() and rundir is not None:
+        # the ramp ends on an output step: the loaded phase's averages (fix ave/time every
+        # `check` steps) are then read at the steps they are computed at
+        nramp = 0 if math.isclose(f_b, f_t, rel_tol=1e-9) else check * math.ceil(_steps(v["ramp_time"], dt1) / check)
+        # a settled bed's bed.restart is copied in; a softening ramp's softened.restart is read
+        # where it is (the ramp of a sweep runs after the loads are rendered)
+        from_ramp = bm.get("scene") == "bed_ramp"
+        restart_src = bed / ("softened.restart" if from_ramp else "bed.restart")
+        if restart_src.is_file() and rundir is not None and not from_ramp:
             bed_restart, inputs = "bed.restart", {"bed.restart": restart_src}
         else:
             base = Path(rundir).resolve() if rundir is not None else Path.cwd()
             bed_restart, inputs = os.path.relpath(restart_src.resolve(), base), {}
         rc = bctx["cyl_radius"]
-        force = v["load"] * 1e3 * bctx["a_cyl"]
-        if v["load"] > 0:
+        load = 0.0 if self.ramp_only else v["load"]
+        bed_mass = bctx["n_agg"] * bctx.get("template_n", bctx.get("nspheres", 1)) * mat.mass
+        plate_mass = v["plate_mass"] if v["plate_mass"] is not None else 0.1 * bed_mass
+        force = load * 1e3 * bctx["a_cyl"]
+        if load > 0:
             inputs["plate.stl"] = lambda p, h=rc + 2 * mat.r_sub: write_plate(p, h)
         ctx.update(
             bed_dir=str(bed), bed_restart=bed_restart, r_agg=bctx["r_agg"], n_agg=bctx["n_agg"], cyl_radius=rc,
             a_cyl=bctx["a_cyl"], v_agg=bctx["v_agg"], cells=bctx["cells"], box=bctx["box"], ntypes=2,
-            gravity=bctx["gravity"], bond_gap=bctx["bond_gap"], load=v["load"], force=force,
-            nramp=nramp, ln_factor=math.log(f_t), ln_factor0=math.log(f_b), factor0=f_b, bed_temperature=bp.get("temperature", 30.0), vel_max=v["vel_max"], kp=v["kp"], plate_gap=v["plate_gap"],
+            gravity=bctx["gravity"], bond_gap=bctx["bond_gap"], load=load, force=force, ramp_only=self.ramp_only,
+            nramp=nramp, ln_factor=math.log(f_t), ln_factor0=math.log(f_b), factor0=f_b, bed_temperature=bp.get("temperature", 30.0),
+            vel_max=v["vel_max"], plate_mass=plate_mass, plate_tau=v["plate_tau"], plate_gap=v["plate_gap"],
             check_steps=check, window_checks=4, steady_tol=v["steady_tol"],
             min_checks=int(math.ceil(v["min_time"] / (check * dt2))),
             max_checks=max(1, int(math.ceil(v["max_time"] / (check * dt2)))),
-            restart_every=_steps(v["restart_time"], dt2) if v["restart_time"] > 0 else 0,
+            # on an output step too: a resumed run starts where the averages are computed
+            restart_every=check * math.ceil(_steps(v["restart_time"], dt2) / check) if v["restart_time"] > 0 else 0,
             wall_factor=f_t, dump_final=v["dump_final"], inputs=inputs, skin=bctx["skin"], processors="* * 1",
-            t_ramp=nramp * dt1,
+            t_ramp=nramp * dt1, template_n=bctx.get("template_n", bctx.get("nspheres")), nspheres=bctx.get("nspheres"),
         )
         if v["vel_max"] >= ctx["skin"] / (2 * dt2):
             raise SceneError("vel_max", f"{v['vel_max']:g} m/s must be below skin/(2 dt) = {ctx['skin'] / (2 * dt2):.3g} m/s (servo limit)")
@@ -677,20 +750,36 @@ class BedCompression(Scene):
                              f"(= linear in T), then held; time step {g(dt1)} s in the ramp, {g(dt2)} s after") if nramp else
                             f"factor {g(f_t)} throughout (the bed was settled at this temperature's set: no ramp); time step {g(dt2)} s"),
             ("walls", "cylinder and bottom (primitives); stiffness and friction at the target temperature's factor"),
-            ("loading", (f"plate (plate.stl) held at {g(force)} N = {g(v['load'])} kPa by fix mesh/surface/stress/servo "
-                         f"(vel_max {g(v['vel_max'])} m/s, kp {g(v['kp'])})") if v["load"] > 0 else "none (load 0: no plate, no servo)"),
+            ("loading", (f"plate (plate.stl) laid on the highest sub-particle, loaded with {g(force)} N = {g(load)} kPa: it moves as a "
+                         f"mass {g(plate_mass)} kg under the load and the bed's force, force-rate damping {g(v['plate_tau'])} s "
+                         f"(fix mesh/surface/stress + move/mesh linear/variable)")
+                        if load > 0 else ("none (the softened bed is written as softened.restart, for loads to branch from)"
+                                          if self.ramp_only else "none (load 0: no plate, no servo)")),
             ("damping", f"contact damping (restitution {g(v['restitution'])})"),
-            ("outputs", f"table bed_compression.txt and thermo every {check} steps after the ramp: bed height "
-                        f"({'plate' if v['load'] > 0 else 'mean of the columns highest tops'}), porosity (eq. 6), plate force, bonds; "
-                        + ("final frame final.dump" if v["dump_final"] else "no frames")),
-            ("steady state", f"porosity within {g(v['steady_tol'])} of every check over the last {g(window)} s, "
+            ("outputs", (f"table ramp.txt every {check} steps; softened.restart (the softened bed) at the end" if self.ramp_only else
+                         f"table bed_compression.txt and thermo every {check} steps after the ramp: bed height "
+                         f"({'the plate' if load > 0 else 'the highest sub-particle top, where a plate would rest'}; eq. 6), "
+                         "porosity, plate force, bonds; " + ("final frame final.dump" if v["dump_final"] else "no frames"))),
+            ("steady state", "none (ramp only)" if self.ramp_only else
+                             f"porosity within {g(v['steady_tol'])} of every check over the last {g(window)} s, "
                              f"not before {g(v['min_time'])} s of load, at most {g(v['max_time'])} s"),
             ("restart", f"restart.a/b every {ctx['restart_every']} steps (resume)" if ctx["restart_every"] else "none"),
         ])
         return self.finish(ctx, v, check)
 
 
-SCENES: dict[str, Scene] = {s.name: s for s in (Agglomerate(), Tensile(), Compression(), BedGeneration(), BedCompression())}
+class BedRamp(BedCompression):
+    """The softening ramp alone: the bed's set moved to the temperature's, written as
+    softened.restart, so that every load of that temperature branches from one softened bed
+    (``bed_compression bed=<this run>`` then has no ramp of its own)."""
+
+    name = "bed_ramp"
+    title = "packed bed softened to a temperature's set (the ramp of paper section 2.3), for loads to branch from"
+    ramp_only = True
+
+
+SCENES: dict[str, Scene] = {s.name: s for s in (Agglomerate(), Tensile(), Compression(), BedGeneration(), BedCompression(),
+                                                 BedRamp())}
 
 
 def get_scene(name: str) -> Scene:

@@ -1,0 +1,431 @@
+"""Calibrate a parameter set at the resolution it runs at (optuna, resumable).
+
+    python -m spdem.scenes calibrate --set-out reduced5 --resolution 5 --trials 150
+
+Two stages, each a measurement against the paper's numbers (spdem.targets):
+
+1. Structure (``--bed``; skipped at the paper's resolution, where nothing is fitted to the
+   bed): the smooth-envelope templates' offset e (tops at R + e r_i) is fitted so that the
+   settled bed's initial porosity is the paper's 0.41: beds of 136 agglomerates settled at
+   e = 0 and e = 0.3, then at the e interpolated between them (eq. 6 is close to linear in
+   e), each one ``bed_generation`` run (4 minutes on one core at 5 per radius).
+2. Bond parameters: an optuna study (TPE sampler, SQLite storage in the study folder, so an
+   interrupted calibration resumes where it stopped; a progress bar) over the
+   micro-parameters the resolution may change (``SPACE``): each trial renders and runs the
+   tensile test (to 10 % strain) and the compression (to 42 %) with the trial's values and
+   scores them against the targets (``TARGETS``): the sum over targets of
+   (relative error / tolerance)^2; a target is met when that ratio is at most 1.
+
+At the paper's resolution (10) Table 1's K_N, R_NB, R_TB and mu are kept and only what the
+paper leaves open is searched (K_T/K_N, strength scatter, rolling stiffness, damping). The
+best trial is written as the set ``sets/NAME.toml`` with its templates, and the study's table
+(``trials.csv``, ``trials.md``) and plot (``trials.png``: each target's error against the
+trial, and the trade-off between the tensile and the compression errors).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import shutil
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+from . import params as P
+from .errors import SceneError
+from .psets import SETS_DIR, template_key, write_set
+
+# --------------------------------------------------------------------------- targets
+@dataclass(frozen=True)
+class Target:
+    """A number read off a specimen run, the paper's value and the tolerance of the issue's
+    targets: ``relative`` (a fraction of the paper's value) or ``absolute`` (in the
+    quantity's own unit), or ``at_least`` (a one-sided bound)."""
+
+    name: str
+    paper: float
+    tolerance: float
+    kind: str          # relative | absolute | at_least
+    what: str
+
+    def error(self, value: float | None) -> float:
+        """Signed error in units of the tolerance (|e| <= 1: met)."""
+        if value is None or not math.isfinite(value):
+            return 10.0
+        if self.kind == "relative":
+            return (value / self.paper - 1.0) / self.tolerance
+        if self.kind == "absolute":
+            return (value - self.paper) / self.tolerance
+        return min(0.0, value - self.paper) / self.tolerance     # at_least: only a shortfall counts
+
+
+def _targets() -> list[Target]:
+    from spdem.targets import ACCEPTANCE, PAPER
+    a = ACCEPTANCE
+    return [
+        Target("tensile_max", PAPER.tensile_max_stress, a["tensile_max"], "relative", "maximum tensile stress (Pa)"),
+        Target("tensile_strain_at_max", PAPER.tensile_strain_at_max, a["tensile_strain_at_max"], "absolute", "strain at the maximum"),
+        Target("tensile_yield", PAPER.tensile_yield_stress, a["tensile_yield"], "relative",
+               "yield: end of linearity, the stress where the curve falls 5 % below its initial line (Pa)"),
+        Target("tensile_elongation", PAPER.tensile_elongation, a["tensile_elongation"], "absolute",
+               "elongation at failure: strain where the stress falls to 10 % of the maximum after it"),
+        Target("compression_plateau", PAPER.compression_plateau_stress, a["compression_plateau"], "relative",
+               "compression plateau: mean stress from 20 to 40 % strain (Pa)"),
+        Target("compression_whole", PAPER.compression_whole_fraction, a["compression_whole"], "at_least",
+               "largest bonded cluster at 40 % strain, fraction of the sub-particles"),
+    ]
+
+
+TARGETS = _targets()
+
+
+# --------------------------------------------------------------------------- search spaces
+@dataclass(frozen=True)
+class Dim:
+    """One searched parameter: scene parameter ``name`` = ``factor`` x the base value (log
+    scale between lo and hi) when ``relative``, else the value itself."""
+
+    name: str
+    lo: float
+    hi: float
+    log: bool = True
+    relative: bool = False
+
+
+SPACE_COARSE = [        # a coarse resolution: every micro-parameter may be re-fitted
+    Dim("kn", 0.3, 3.0, relative=True),
+    Dim("rnb", 0.3, 3.0, relative=True),
+    Dim("rtb", 0.1, 3.0, relative=True),
+    Dim("kt_ratio", 0.03, 1.0),
+    Dim("strength_weibull", 1.0, 15.0),
+    Dim("rolling_factor", 0.01, 1.0),
+]
+SPACE_PAPER = [         # the paper's resolution: Table 1 kept, only what the paper leaves open
+    Dim("kt_ratio", 0.03, 1.0),
+    Dim("strength_weibull", 1.0, 15.0),
+    Dim("rolling_factor", 0.01, 1.0),
+    Dim("restitution", 0.3, 0.9, log=False),
+]
+
+
+def space_for(resolution: float) -> list[Dim]:
+    return SPACE_PAPER if math.isclose(resolution, P.PAPER_R_AGG / P.PAPER_R_SUB) else SPACE_COARSE
+
+
+def scale_values(resolution: float) -> dict[str, Any]:
+    if math.isclose(resolution, P.PAPER_R_AGG / P.PAPER_R_SUB):
+        return {"scale": "paper"}
+    return {"scale": "reduced", "sub_per_radius": float(resolution)}
+
+
+def base_material(resolution: float) -> P.Material:
+    sv = scale_values(resolution)
+    return P.material(sv["scale"], sv.get("sub_per_radius"))
+
+
+def trial_values(dims: list[Dim], suggest: Callable[[Dim], float], mat: P.Material) -> dict[str, Any]:
+    """Scene parameter values of a trial (relative dimensions times the base material's)."""
+    base = {"kn": mat.kn, "rnb": mat.rnb, "rtb": mat.rtb}
+    out: dict[str, Any] = {}
+    for d in dims:
+        x = suggest(d)
+        out[d.name] = x * base[d.name] if d.relative else x
+    return out
+
+
+# --------------------------------------------------------------------------- one trial
+FAILED_SCORE = 1.0e3     # a trial whose runs or analysis failed
+SPECIMEN_SETTINGS = {
+    "tensile": {"strain_max": 0.10, "dump_strains": "", "output_strain": 0.0005},
+    "compression": {"strain_max": 0.42, "dump_strains": "0.4"},
+}
+
+
+def measure_specimens(tdir: Path, values: dict[str, Any], templates: dict[str, Path], nprocs: int = 1,
+                      timeout: float | None = 3600) -> dict[str, float | None]:
+    """Render and run the tensile test and the compression with ``values``; their numbers."""
+    from .analysis import compression_numbers, tensile_numbers
+    from .render import render
+    from .runner import run_dir
+    from spdem.bonds import largest_bonded_cluster, read_bond_pairs
+    from spdem.dump import read_dump
+
+    tdir.mkdir(parents=True, exist_ok=True)
+    shape = {"tensile": template_key("cylinder", 5.5e-3), "compression": template_key("sphere", 7.5e-3)}
+    out: dict[str, float | None] = {}
+    for scene in ("tensile", "compression"):
+        d = tdir / scene
+        if not (d / "done.json").is_file():
+            render(scene, {**values, **SPECIMEN_SETTINGS[scene], "template": str(templates[shape[scene]])}, d)
+            r = run_dir(d, nprocs=nprocs, timeout=timeout, force=True)
+            if not r.ok:
+                raise RuntimeError(f"{scene} failed: {r.message}")
+    t = tensile_numbers(tdir / "tensile")["numbers"]
+    c = compression_numbers(tdir / "compression")["numbers"]
+    out["tensile_max"] = t["max_stress"]
+    out["tensile_strain_at_max"] = t["strain_at_max"]
+    out["tensile_yield"] = t["end_of_linearity"]
+    out["tensile_elongation"] = t["elongation"] if t["elongation"] is not None else SPECIMEN_SETTINGS["tensile"]["strain_max"]
+    out["compression_plateau"] = c["plateau"]
+    frame = tdir / "compression" / "dump.compression_e0.400"
+    pairs = tdir / "compression" / "bonds.compression_e0.400"
+    out["compression_whole"] = (largest_bonded_cluster(read_bond_pairs(pairs), read_dump(frame)[-1].column("id"))
+                                if frame.is_file() and pairs.is_file() else None)
+    for scene in ("tensile", "compression"):        # keep tables, drop frames
+        for f in (tdir / scene).glob("dump.*"):
+            f.unlink()
+    return out
+
+
+def score(numbers: dict[str, float | None]) -> tuple[float, dict[str, float]]:
+    errors = {t.name: t.error(numbers.get(t.name)) for t in TARGETS}
+    return float(sum(e * e for e in errors.values())), errors
+
+
+# --------------------------------------------------------------------------- the bed stage
+def bed_porosity(rundir: Path) -> float:
+    """Initial porosity of a settled bed run: eq. 6 with H_bed the highest sub-particle top
+    (where a plate laid on the bed rests), from its last table row."""
+    from .analysis import read_table
+    man = json.loads((rundir / "manifest.json").read_text())
+    t = read_table(rundir / "bed.txt")
+    h = float(t["height"][-1]) if "surface" in t else float(t["zmax"][-1])
+    ctx = man["context"]
+    return 1.0 - ctx["v_agg"] / (ctx["a_cyl"] * h)
+
+
+def fit_envelope(resolution: float, work: Path, target: float, log: Callable[[str], None],
+                 timeout: float | None = 7200) -> tuple[float, list[tuple[float, float]]]:
+    """Envelope offset e giving the bed's initial porosity ``target`` (module notes, stage 1)."""
+    from .pipeline import make_smooth_templates
+    from .render import render
+    from .runner import run_dir
+    sv = scale_values(resolution)
+    spr = sv.get("sub_per_radius")
+
+    def porosity_at(e: float) -> float:
+        d = work / f"bed_envelope{e:.4f}"
+        if not (d / "done.json").is_file():
+            made = make_smooth_templates(sv["scale"], spr, install=False, out=d / "template", envelope=e,
+                                         names=["sphere_R5.5mm"])
+            render("bed_generation", {**sv, "template": made["sphere_R5.5mm"]["template"], "max_time": 0.15}, d)
+            t0 = time.time()
+            r = run_dir(d, timeout=timeout, force=True)
+            if not r.ok:
+                raise SceneError("calibrate", f"bed run {d} failed: {r.message}")
+            log(f"bed at envelope {e:g}: {time.time() - t0:.0f} s")
+        p = bed_porosity(d)
+        log(f"bed at envelope {e:g}: initial porosity {p:.4f}")
+        return p
+
+    points = [(0.0, porosity_at(0.0)), (0.3, porosity_at(0.3))]
+    (e0, p0), (e1, p1) = points
+    e = float(np.clip(e0 + (target - p0) * (e1 - e0) / (p1 - p0), -0.5, 1.0))
+    points.append((e, porosity_at(round(e, 4))))
+    return round(e, 4), points
+
+
+# --------------------------------------------------------------------------- the study
+def _table_rows(study) -> list[dict[str, Any]]:
+    import optuna
+    rows = []
+    for tr in study.trials:
+        if tr.state != optuna.trial.TrialState.COMPLETE or "numbers" not in tr.user_attrs:
+            continue
+        row = {"trial": tr.number, "score": tr.value}
+        row.update({k: v for k, v in tr.user_attrs.get("values", {}).items()})
+        row.update({f"{k}": v for k, v in tr.user_attrs.get("numbers", {}).items()})
+        row.update({f"err_{k}": v for k, v in tr.user_attrs.get("errors", {}).items()})
+        row["wall_s"] = tr.user_attrs.get("wall")
+        rows.append(row)
+    return rows
+
+
+def write_trials(study, out: Path) -> Path | None:
+    """trials.csv (every complete trial), trials.md (the best 15), trials.png."""
+    rows = _table_rows(study)
+    if not rows:
+        return None
+    keys: list[str] = []
+    for r in rows:
+        keys += [k for k in r if k not in keys]
+    with open(out / "trials.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=keys)
+        w.writeheader()
+        w.writerows(rows)
+    best = sorted(rows, key=lambda r: r["score"])[:15]
+    cols = ["trial", "score"] + [t.name for t in TARGETS]
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    for r in best:
+        lines.append("| " + " | ".join(_fmt(r.get(c)) for c in cols) + " |")
+    (out / "trials.md").write_text("Best trials (score = sum of (error / tolerance)^2; columns: measured values)\n\n"
+                                   + "\n".join(lines) + "\n")
+    _plot_trials(rows, out / "trials.png")
+    return out / "trials.csv"
+
+
+def _fmt(x: Any) -> str:
+    if x is None:
+        return "-"
+    if isinstance(x, float):
+        return f"{x:.4g}"
+    return str(x)
+
+
+def _plot_trials(rows: list[dict[str, Any]], path: Path) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, (a, b) = plt.subplots(1, 2, figsize=(12, 4.6))
+    n = np.array([r["trial"] for r in rows])
+    for t in TARGETS:
+        e = np.array([abs(r.get(f"err_{t.name}", np.nan)) for r in rows], float)
+        a.semilogy(n, np.maximum(e, 1e-3), ".", ms=4, label=t.name)
+    a.axhline(1.0, color="k", lw=0.8, ls="--")
+    a.set_xlabel("trial")
+    a.set_ylabel("|error| / tolerance (met below 1)")
+    a.legend(fontsize=7)
+    tens = np.array([math.sqrt(sum(r.get(f"err_{k}", 0.0) ** 2 for k in
+                                   ("tensile_max", "tensile_strain_at_max", "tensile_yield", "tensile_elongation")))
+                     for r in rows])
+    comp = np.array([math.sqrt(sum(r.get(f"err_{k}", 0.0) ** 2 for k in ("compression_plateau", "compression_whole")))
+                     for r in rows])
+    sc = b.scatter(tens, comp, c=n, s=12, cmap="viridis")
+    front = _pareto(tens, comp)
+    b.plot(tens[front], comp[front], "r-", lw=1, label="trade-off (Pareto front)")
+    b.set_xscale("log")
+    b.set_yscale("log")
+    b.set_xlabel("tensile error (root sum of squares / tolerance)")
+    b.set_ylabel("compression error")
+    b.legend(fontsize=8)
+    fig.colorbar(sc, ax=b, label="trial")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _pareto(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    order = np.argsort(x)
+    front, best = [], math.inf
+    for i in order:
+        if y[i] < best:
+            front.append(i)
+            best = y[i]
+    return np.array(front, dtype=int)
+
+
+def calibrate(set_out: str, resolution: float, trials: int, out: Path, jobs: int = 1, seed: int = 1,
+              bed: bool = True, envelope: float | None = None, sets_dir: Path = SETS_DIR,
+              progress: bool = True, timeout: float | None = 3600) -> dict[str, Any]:
+    """Both stages (module notes); returns the summary written to ``out/calibration.json``."""
+    import optuna
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    logf = open(out / "calibrate.log", "a")
+
+    def log(msg: str) -> None:
+        line = f"[calibrate {time.strftime('%H:%M:%S')}] {msg}"
+        print(line, file=sys.stderr, flush=True)
+        logf.write(line + "\n")
+        logf.flush()
+
+    from spdem.targets import PAPER
+    sv = scale_values(resolution)
+    paper_scale = sv["scale"] == "paper"
+    mat = base_material(resolution)
+    t_start = time.time()
+
+    # ---- stage 1: structure
+    bed_points: list[tuple[float, float]] = []
+    if envelope is None:
+        if bed and not paper_scale:
+            envelope, bed_points = fit_envelope(resolution, out / "bed", PAPER.bed_initial_porosity, log)
+        else:
+            envelope = 0.0
+    tdir = sets_dir.parent / "templates" / "agglomerates" / set_out
+    from .pipeline import make_smooth_templates
+    made = make_smooth_templates(sv["scale"], sv.get("sub_per_radius"), install=False, out=tdir, envelope=envelope)
+    templates = {template_key(m["shape"], m["nominal_radius"]): Path(m["template"]) for m in made.values()}
+    log(f"templates (envelope {envelope:g}) in {tdir}")
+
+    # ---- stage 2: bond parameters
+    dims = space_for(resolution)
+    storage = optuna.storages.RDBStorage(f"sqlite:///{out / 'study.db'}", heartbeat_interval=60, grace_period=180,
+                                         heartbeat_stale_trial_callback=optuna.storages.RetryFailedTrialCallback(max_retry=1))
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    study = optuna.create_study(study_name=set_out, storage=storage, load_if_exists=True, direction="minimize",
+                                sampler=optuna.samplers.TPESampler(seed=seed, multivariate=True, n_startup_trials=min(20, trials)))
+    fixed = {**sv, "shear_yield": True, "twisting_factor": 0.5}
+
+    def objective(trial: "optuna.Trial") -> float:
+        def suggest(d: Dim) -> float:
+            return trial.suggest_float(d.name + ("_factor" if d.relative else ""), d.lo, d.hi, log=d.log)
+        values = {**fixed, **trial_values(dims, suggest, mat)}
+        t0 = time.time()
+        try:
+            numbers = measure_specimens(out / "trials" / f"{trial.number:04d}", values, templates, timeout=timeout)
+        except Exception as exc:  # noqa: BLE001 - a run or its analysis failed: a bad region, scored so
+            trial.set_user_attr("values", {k: v for k, v in values.items() if k not in sv})
+            trial.set_user_attr("failure", f"{type(exc).__name__}: {exc}"[:500])
+            log(f"trial {trial.number} failed ({type(exc).__name__}: {str(exc)[:200]}); scored {FAILED_SCORE:g}")
+            return FAILED_SCORE
+        total, errors = score(numbers)
+        trial.set_user_attr("values", {k: v for k, v in values.items() if k not in sv})
+        trial.set_user_attr("numbers", numbers)
+        trial.set_user_attr("errors", errors)
+        trial.set_user_attr("wall", round(time.time() - t0, 1))
+        return total
+
+    done = len([t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE])
+    if done < trials:
+        log(f"study {out / 'study.db'}: {done} trials done, running {trials - done} more ({jobs} at a time)")
+        study.optimize(objective, n_trials=trials - done, n_jobs=jobs, show_progress_bar=progress,
+                       catch=(RuntimeError, SceneError))
+    write_trials(study, out)
+    best = min((t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE and "numbers" in t.user_attrs),
+               key=lambda t: t.value)
+    values = {**fixed, **best.user_attrs["values"]}
+    numbers, errors = best.user_attrs["numbers"], best.user_attrs["errors"]
+    log(f"best trial {best.number}: score {best.value:.3g}; " +
+        ", ".join(f"{k} {_fmt(numbers.get(k))} ({errors[k]:+.2f})" for k in errors))
+
+    # ---- the set
+    fitted = [t.name for t in TARGETS] + (["bed_initial_porosity (through the envelope offset)"] if bed_points else [])
+    params = {k: values[k] for k in ("scale", "sub_per_radius", "kn", "rnb", "rtb", "mu", "kt_ratio", "restitution",
+                                     "rolling_factor", "twisting_factor", "shear_yield", "strength_weibull",
+                                     "strength_seed") if k in values}
+    if paper_scale:
+        params.update(kn=P.PAPER_KN, rnb=P.PAPER_RNB, rtb=P.PAPER_RTB)
+    params.setdefault("mu", P.PAPER_MU)
+    params.setdefault("restitution", 0.5)
+    params.setdefault("strength_seed", 1)
+    params["bed_restitution"] = 0.3
+    root = sets_dir.parent
+    meta = {
+        "name": set_out, "resolution": float(resolution), "fitted_to": fitted,
+        "made_by": f"python -m spdem.scenes calibrate --set-out {set_out} --resolution {resolution:g} --trials {trials}",
+        "note": ("Table 1 kept (K_N, R_NB, R_TB, mu); fitted: what the paper leaves open" if paper_scale
+                 else "every micro-parameter re-fitted at this resolution (Table 1 rescaled as the start)"),
+        "envelope": envelope, "best_trial": best.number, "score": round(best.value, 4),
+    }
+    comments = [f"Parameter set {set_out}: calibrated at {resolution:g} sub-particle radii per agglomerate radius.",
+                "Fitted to: " + ", ".join(fitted) + ".",
+                "Best trial's numbers: " + ", ".join(f"{k} {_fmt(numbers.get(k))}" for k in errors) + ".",
+                f"Study: {out} ({len(study.trials)} trials). Regenerate: make calibrate."]
+    path = write_set(sets_dir / f"{set_out}.toml", meta, params,
+                     {k: str(v.resolve().relative_to(root.resolve())) if v.resolve().is_relative_to(root.resolve()) else str(v)
+                      for k, v in templates.items()}, comments)
+    summary = dict(set=str(path), envelope=envelope, bed_points=bed_points, best_trial=best.number, score=best.value,
+                   numbers=numbers, errors=errors, values=values, trials=len(study.trials),
+                   wall_s=round(time.time() - t_start, 1))
+    (out / "calibration.json").write_text(json.dumps(summary, indent=1, default=str) + "\n")
+    log(f"wrote {path}")
+    logf.close()
+    return summary
