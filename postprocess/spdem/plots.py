@@ -29,6 +29,7 @@ from numpy.typing import ArrayLike  # noqa: E402
 
 from .porosity import PorosityRow  # noqa: E402
 from .stress_strain import YieldPoint  # noqa: E402
+from .stress_strain import SMOOTHING_STRAIN, running_mean  # noqa: E402
 from .targets import PAPER, PaperTargets  # noqa: E402
 
 __all__ = [
@@ -55,13 +56,14 @@ def add_paper_marks(ax: plt.Axes, mode: Literal["tensile", "compression"], refer
     """The paper's numbers on a stress (kPa) - strain (%) axis: tensile yield, maximum and
     elongation, or the compression plateau."""
     if mode == "tensile":
-        ax.axhline(reference.tensile_yield_stress / 1e3, **_REF, label="paper: yield 140 kPa")
-        ax.plot(reference.tensile_strain_at_max * 100, reference.tensile_max_stress / 1e3, "*", ms=12,
-                color="tab:red", label="paper: max 490 kPa at 3.0 %")
+        ax.axhline(reference.tensile_yield_stress / 1e3, **_REF, label=f"paper: yield {reference.tensile_yield_stress / 1e3:.0f} kPa")
+        ax.plot(reference.tensile_strain_at_max * 100, reference.tensile_max_stress / 1e3, "*", ms=12, color="tab:red",
+                label=f"paper: max {reference.tensile_max_stress / 1e3:.0f} kPa at {100 * reference.tensile_strain_at_max:.1f} %")
         ax.axvline(reference.tensile_elongation * 100, color="tab:red", ls=":", lw=1.0,
-                   label="paper: elongation about 6 %")
+                   label=f"paper: elongation about {100 * reference.tensile_elongation:.0f} %")
     else:
-        ax.axhline(reference.compression_plateau_stress / 1e3, **_REF, label="paper: plateau 550 kPa")
+        ax.axhline(reference.compression_plateau_stress / 1e3, **_REF,
+                   label=f"paper: plateau {reference.compression_plateau_stress / 1e3:.0f} kPa")
 
 
 def plot_stress_strain(
@@ -77,10 +79,17 @@ def plot_stress_strain(
     e = np.asarray(strain, dtype=np.float64) * 100
     s = np.asarray(stress, dtype=np.float64) / 1e3
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
-    ax.plot(e, s, color="tab:blue", lw=1.5, label=label)
+    if mode == "tensile" and e.size > 8:
+        # the free halves ring after the fracture: the raw curve (mean of both ends' forces) thin,
+        # its running mean over 0.5 % of strain bold, so the progressive failure shows
+        ax.plot(e, s, color="tab:blue", lw=0.6, alpha=0.45, label=f"{label} (mean of both ends' forces)")
+        ax.plot(e, running_mean(e / 100, s, SMOOTHING_STRAIN), color="tab:blue", lw=1.8,
+                label=f"running mean over {100 * SMOOTHING_STRAIN:g} % strain")
+    else:
+        ax.plot(e, s, color="tab:blue", lw=1.5, label=label)
     if yield_point is not None:
         ax.plot(yield_point.strain * 100, yield_point.stress / 1e3, "o", color="tab:blue", mfc="white",
-                label=f"yield {yield_point.stress / 1e3:.0f} kPa")
+                label=f"yield (end of linearity) {yield_point.stress / 1e3:.0f} kPa")
     if reference is not None:
         add_paper_marks(ax, mode, reference)
     ax.set_xlabel("strain (%)")
@@ -116,7 +125,7 @@ def plot_porosity_vs_time(
     for label, (t, eps) in series.items():
         ax.plot(np.asarray(t, dtype=np.float64), np.asarray(eps, dtype=np.float64), lw=1.5, label=label)
     if reference is not None:
-        ax.axhline(reference.bed_initial_porosity, **_REF, label="paper: initial 0.41")
+        ax.axhline(reference.bed_initial_porosity, **_REF, label=f"paper: initial {reference.bed_initial_porosity:g}")
     ax.set_xlabel("time (s)")
     ax.set_ylabel("porosity")
     ax.set_title(title)
@@ -141,7 +150,7 @@ def plot_final_porosity_vs_load(
         ax.plot(loads[steady], final[steady], "o", color=line.get_color())
         ax.plot(loads[~steady], final[~steady], "o", color=line.get_color(), mfc="white")
     if reference is not None:
-        ax.axhline(reference.bed_initial_porosity, **_REF, label="paper: initial 0.41")
+        ax.axhline(reference.bed_initial_porosity, **_REF, label=f"paper: initial {reference.bed_initial_porosity:g}")
     ax.set_xlabel("load (kPa)")
     ax.set_ylabel("final porosity")
     ax.set_title(title)

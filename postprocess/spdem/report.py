@@ -113,7 +113,7 @@ def build_report(
     if tensile is not None:
         plots.append(("Tensile stress against strain (Figure 3a); dashed and starred: the paper",
                       plot_stress_strain(tensile.strain, tensile.stress, plot_dir / "tensile_stress_strain.png",
-                                         "tensile", tensile.yield_point, paper)))
+                                         "tensile", tensile.linear_limit, paper)))
         if tensile.broken_bonds is not None:
             plots.append(("Tensile test: broken bonds against strain (Figure 3b)",
                           plot_broken_bonds(*tensile.broken_bonds, plot_dir / "tensile_broken_bonds.png",

@@ -35,7 +35,9 @@ from numpy.typing import ArrayLike
 from .errors import SpdemInputError
 
 __all__ = [
+    "SMOOTHING_STRAIN",
     "YieldPoint",
+    "running_mean",
     "compression_stress_strain",
     "elongation_at_failure",
     "engineering_stress_strain",
@@ -173,3 +175,17 @@ def plateau_stress(strain: ArrayLike, stress: ArrayLike, lo: float = 0.2, hi: fl
             f"no samples with strain in [{lo:g}, {hi:g}] (strain runs {e.min():.4g} to {e.max():.4g})"
         )
     return float(s[sel].mean())
+
+
+#: strain window of the running mean shown over a tensile curve (the ringing of the free
+#: halves after the fracture has a period of about 0.3 % strain at 0.1 m/s per end)
+SMOOTHING_STRAIN = 0.005
+
+
+def running_mean(strain: ArrayLike, stress: ArrayLike, window: float = SMOOTHING_STRAIN) -> np.ndarray:
+    """Centred running mean of the stress over ``window`` of strain (samples within +-window/2)."""
+    e, s = _curve(strain, stress)
+    c = np.concatenate([[0.0], np.cumsum(s)])
+    lo = np.searchsorted(e, e - 0.5 * window, side="left")
+    hi = np.searchsorted(e, e + 0.5 * window, side="right")
+    return (c[hi] - c[lo]) / np.maximum(hi - lo, 1)

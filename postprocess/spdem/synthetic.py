@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .targets import PAPER
+
 from .dump import Frame
 
 __all__ = ["agglomerate_offsets", "bed_frame", "deposit_agglomerates", "random_frames"]
@@ -60,11 +62,11 @@ def deposit_agglomerates(
 
 
 def bed_frame(
-    n_agg: int = 136,
+    n_agg: int = PAPER.bed_n_agglomerates,
     n_sub: int = 500,
-    r_agg: float = 5.5e-3,
+    r_agg: float = PAPER.bed_agglomerate_radius,
     r_sub: float = 5.5e-4,
-    r_cyl: float = 0.0255,
+    r_cyl: float = PAPER.bed_cylinder_radius,
     seed: int = 0,
     timestep: int = 0,
 ) -> Frame:
@@ -89,7 +91,7 @@ def bed_frame(
         "f_brokenBonds": broken.astype(np.float64),
         "f_intactBonds": intact.astype(np.float64),
     }
-    box = np.array([[-r_cyl, r_cyl], [-r_cyl, r_cyl], [0.0, max(top, 0.165)]])
+    box = np.array([[-r_cyl, r_cyl], [-r_cyl, r_cyl], [0.0, max(top, PAPER.bed_cylinder_height)]])
     return Frame(timestep=timestep, box=box, columns=columns, boundary=("ff", "ff", "ff"))
 
 

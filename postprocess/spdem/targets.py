@@ -1,4 +1,5 @@
-"""The paper's numbers that the project reproduces, in SI units.
+"""The paper's numbers, in SI units: the one place they are written (Table 1, Table 2, the
+geometry of its tests and bed, and the results the project reproduces).
 
 Source: "Simulation of Particle Deformation within a Compressed Packed Bed", Powder
 Technology 320 (2017) 586-593, as collected in the project's notes on paper targets
@@ -38,9 +39,26 @@ class PaperTargets:
     bed_agglomerate_radius: float = 5.5e-3
     bed_cylinder_radius: float = 0.0255
     bed_initial_porosity: float = 0.41
-    # Table 1.
+    tensile_sub_particles: int = 5250
+    tensile_pull_speed: float = 0.1          # m/s, each end
+    compression_sub_particles: int = 1268
+    agglomerate_packing_fraction: float = 0.5
+    bed_sub_particles_per_agglomerate: int = 500
+    bed_cylinder_height: float = 0.165
+    # Table 1 (wax at 30 C; the values marked * are scaled by the temperature factor).
     sub_particle_radius: float = 5.5e-4
+    density: float = 900.0                   # kg/m3
     time_step: float = 1e-7
+    normal_stiffness: float = 8.0e4          # K_N, N/m *
+    normal_bond_strength: float = 1.6        # R_NB, N *
+    tangential_bond_strength: float = 1.6    # R_TB, N *
+    sliding_friction: float = 0.04           # mu_s *
+    # Table 2: temperature (C) -> factor on K_N, R_NB, R_TB, mu
+    table2: tuple = ((30.0, 1.0), (35.0, 0.12), (37.0, 0.05), (39.0, 0.015))
+    # section 3.3 and Figures 8-11: temperatures and loads (kPa)
+    bed_loads_simulated: tuple = (0.0, 0.5, 1.4, 2.8, 3.7, 4.7)
+    bed_loads_experiment: tuple = (0.0, 0.1, 0.3, 0.6, 0.8, 1.0)
+    bed_temperatures: tuple = (35.0, 37.0, 39.0)
 
     @property
     def tensile_area0(self) -> float:

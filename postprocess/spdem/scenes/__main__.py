@@ -142,8 +142,9 @@ def cmd_templates(args: argparse.Namespace) -> int:
 def cmd_calibrate(args: argparse.Namespace) -> int:
     from .calibrate import calibrate
     out = Path(args.out or f"results/calibrate/{args.set_out}")
+    enqueue = json.loads(Path(args.enqueue).read_text()) if args.enqueue else None
     s = calibrate(args.set_out, args.resolution, args.trials, out, jobs=args.jobs, seed=args.seed,
-                  bed=not args.no_bed, envelope=args.envelope, progress=not args.no_progress)
+                  bed=not args.no_bed, envelope=args.envelope, progress=not args.no_progress, enqueue=enqueue)
     print(f"set {s['set']}: best trial {s['best_trial']} of {s['trials']}, score {s['score']:.3g}; "
           f"table {out / 'trials.md'}, plot {out / 'trials.png'}")
     return 0
@@ -170,10 +171,9 @@ def cmd_demo(args: argparse.Namespace) -> int:
     from .pipeline import demo
     return demo(Path(args.out), work=Path(args.work), loads=args.loads, temperatures=args.temperatures,
                 extra_temperatures=args.extra_temperatures, extra_loads=args.extra_loads,
-                nprocs=args.np, jobs=args.jobs, budget=args.budget,
+                nprocs=args.np, jobs=args.jobs, budget=args.budget, reduced_set=args.set, paper_set=args.paper_set,
                 bed_values={"max_time": args.bed_max_time, **_pairs(args.bed_set, "bed-set")},
-                load_values={"max_time": args.load_max_time, **_pairs(args.load_set, "load-set")},
-                scale_values={"scale": "reduced", **({"sub_per_radius": args.sub_per_radius} if args.sub_per_radius else {})})
+                load_values={"max_time": args.load_max_time, **_pairs(args.load_set, "load-set")})
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -239,6 +239,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--envelope", type=float, default=None, help="skip the bed stage: use this envelope offset (r_i)")
     p.add_argument("--no-bed", action="store_true", help="skip the bed stage (envelope 0)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--enqueue", default=None, help="JSON file: a list of trial parameter dicts to try first "
+                                                   "(names as in trials.csv, e.g. kn_factor, strength_weibull)")
     p.set_defaults(func=cmd_calibrate)
 
     p = sub.add_parser("effects", help="wall-time ratio of a scene's deck against its 'everything on' deck")
@@ -254,20 +256,22 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, help="results folder (summary.md, report/report.md, pictures/)")
     p.set_defaults(func=cmd_report)
 
-    p = sub.add_parser("demo", help="the reduced-scale pipeline end to end (scripts/demo.sh)")
+    p = sub.add_parser("demo", help="the reduced-scale reproduction end to end (scripts/demo.sh)")
     p.add_argument("--out", default="results/demo", help="results folder")
     p.add_argument("--work", default="results/demo/runs", help="run directories")
+    p.add_argument("--set", default="reduced5", help="parameter set of the reduced scale (calibrated at its resolution)")
+    p.add_argument("--paper-set", default=None, help="parameter set of the paper-scale specimens (default: paper, "
+                                                     "else table1)")
     p.add_argument("--temperatures", type=float, nargs="+", default=[35.0])
-    p.add_argument("--loads", type=float, nargs="+", default=[0.5, 1.4, 2.8])
+    p.add_argument("--loads", type=float, nargs="+", default=[0.0, 0.5, 1.4, 2.8, 4.7])
     p.add_argument("--extra-temperatures", type=float, nargs="*", default=[37.0, 39.0],
                    help="run these too if the time budget allows")
     p.add_argument("--extra-loads", type=float, nargs="*", default=[1.4], help="loads of the extra temperatures")
-    p.add_argument("--np", type=int, default=2, help="MPI ranks of the big runs")
-    p.add_argument("--jobs", type=int, default=2, help="concurrent runs of the sweeps")
-    p.add_argument("--budget", type=float, default=1200.0, help="seconds; extra temperatures only if they fit")
-    p.add_argument("--sub-per-radius", type=float, default=None, help="reduced scale: sub-particle radii per agglomerate radius (5)")
-    p.add_argument("--bed-max-time", type=float, default=0.1, help="bed settling time cap (s) before the final rest check")
-    p.add_argument("--load-max-time", type=float, default=0.15, help="longest loaded time of a bed compression (s)")
+    p.add_argument("--np", type=int, default=2, help="cores (MPI ranks are not used: runs share the cores)")
+    p.add_argument("--jobs", type=int, default=2, help="concurrent runs")
+    p.add_argument("--budget", type=float, default=1140.0, help="seconds; extra temperatures only if they fit")
+    p.add_argument("--bed-max-time", type=float, default=0.15, help="bed settling time cap (s) before the final rest check")
+    p.add_argument("--load-max-time", type=float, default=0.2, help="longest loaded time of a bed compression (s)")
     p.add_argument("--bed-set", action="append", metavar="NAME=VALUE", help="more bed_generation parameters")
     p.add_argument("--load-set", action="append", metavar="NAME=VALUE", help="more bed_compression parameters")
     p.set_defaults(func=cmd_demo)

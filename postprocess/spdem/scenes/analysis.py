@@ -123,7 +123,9 @@ def bed_numbers(d: Path) -> dict[str, Any]:
         porosity=float(b.get("porosity", t["porosity"][-1])), height=float(b.get("height", t["height"][-1])),
         settle_time=float(b.get("time", t["time"][-1])), rms_speed=float(b.get("rms_speed", t["vrms"][-1])),
         at_rest="SETTLED at rest" in text, broken=float(b.get("broken", t["broken"][-1])),
-        atoms=int(float(b.get("atoms", t["atoms"][-1]))), n_agg=man["context"]["n_agg"]))
+        atoms=int(float(b.get("atoms", t["atoms"][-1]))), n_agg=man["context"]["n_agg"],
+        porosity_surface=(1.0 - man["context"]["v_agg"] / (man["context"]["a_cyl"] * float(b["surface"]))
+                          if "surface" in b else float("nan"))))
 
 
 def read_bed_load(d: Path) -> dict[str, np.ndarray]:
@@ -167,7 +169,7 @@ def _fmt(x: Any, unit: str = "", digits: int = 3) -> str:
     return f"{x:.{digits}g}{(' ' + unit) if unit else ''}"
 
 
-def _pictures(work: Path, out: Path, cases: list[dict], notes: list[str]) -> list[tuple[str, Path]]:
+def _pictures(specimens: Path, work: Path, out: Path, cases: list[dict], notes: list[str]) -> list[tuple[str, Path]]:
     pics: list[tuple[str, Path]] = []
     try:
         from spdem.render import offscreen_available
@@ -186,7 +188,7 @@ def _pictures(work: Path, out: Path, cases: list[dict], notes: list[str]) -> lis
     # specimens coloured by broken bonds
     for scene, cap in (("tensile", "Tensile specimen at strains {s} (Figure 4), coloured by broken bonds"),
                        ("compression", "Compressed agglomerate at strains {s} (Figure 6), coloured by broken bonds")):
-        files = sorted((work / scene).glob(f"dump.{scene}_e*"))
+        files = sorted((specimens / scene).glob(f"dump.{scene}_e*"))
         if not files:
             continue
         frames = [read_dump(f)[-1] for f in files]
@@ -220,97 +222,162 @@ def _pictures(work: Path, out: Path, cases: list[dict], notes: list[str]) -> lis
     return pics
 
 
-def postprocess(work: Path, out: Path, effects: dict | None = None) -> dict[str, Any]:
+def _scale_dirs(work: Path) -> dict[str, Path]:
+    """Specimen folders: work/reduced and work/paper (the demo), or work itself (tensile/ and
+    compression/ directly in it)."""
+    found = {k: work / k for k in ("reduced", "paper") if (work / k / "tensile").is_dir() or (work / k / "compression").is_dir()}
+    if not found and ((work / "tensile").is_dir() or (work / "compression").is_dir()):
+        found["reduced"] = work
+    return found
+
+
+def _set_record(rundir: Path) -> dict | None:
+    m = rundir / "manifest.json"
+    if not m.is_file():
+        return None
+    return json.loads(m.read_text()).get("context", {}).get("parameter_set")
+
+
+def postprocess(work: Path, out: Path, effects: dict | None = None, sets: dict | None = None) -> dict[str, Any]:
+    """Numbers (beside the paper's, each marked fitted or predicted by the set that made it),
+    plots, pictures and the report of finished runs laid out as the demo's."""
+    from .calibrate import TARGETS, specimen_numbers
     work, out = Path(work), Path(out)
     out.mkdir(parents=True, exist_ok=True)
     notes: list[str] = []
-    summary: dict[str, Any] = {}
-    # agglomerates
-    aggs = {}
-    for d in sorted((work / "agglomerates").glob("*")):
-        f = d / "agglomerate.json"
-        if f.is_file():
-            aggs[d.name] = json.loads(f.read_text())
-    summary["agglomerates"] = aggs
-    tens = comp = bed = None
-    if (work / "tensile" / "tensile.txt").is_file():
-        tens = tensile_numbers(work / "tensile")
-        summary["tensile"] = tens["numbers"]
-    if (work / "compression" / "compression.txt").is_file():
-        comp = compression_numbers(work / "compression")
-        summary["compression"] = comp["numbers"]
+    summary: dict[str, Any] = {"targets": [dict(name=t.name, paper=t.paper, tolerance=t.tolerance, kind=t.kind, what=t.what)
+                                           for t in TARGETS]}
+    scales: dict[str, Any] = {}
+    results: dict[str, Any] = {}
+    for scale, d in _scale_dirs(work).items():
+        rec = _set_record(d / "tensile") or _set_record(d / "compression")
+        entry: dict[str, Any] = {"set": rec, "numbers": specimen_numbers(d)}
+        if (d / "tensile" / "tensile.txt").is_file():
+            tn = tensile_numbers(d / "tensile")
+            entry["tensile"] = tn["numbers"]
+            results.setdefault(scale, {})["tensile"] = tn["result"]
+        if (d / "compression" / "compression.txt").is_file():
+            cn = compression_numbers(d / "compression")
+            entry["compression"] = cn["numbers"]
+            results.setdefault(scale, {})["compression"] = cn["result"]
+        scales[scale] = entry
+    summary["scales"] = scales
+    bed = None
     if (work / "bed_generation" / "bed.txt").is_file():
         bed = bed_numbers(work / "bed_generation")
-        summary["bed"] = bed["numbers"]
+        summary["bed"] = {**bed["numbers"], "set": _set_record(work / "bed_generation")}
     cases = []
     for d in sorted((work / "bed_compression").glob("*")):
+        if d.name.startswith("ramp"):
+            continue
         c = bed_case(d)
         if c:
             cases.append(c)
     summary["bed_compression"] = [{k: v for k, v in c.items() if k not in ("table", "ramp")} for c in cases]
     if effects:
         summary["effects"] = {k: effects[k] for k in ("scene", "ratio_loop_time", "ratio_wall_time", "repeats", "note") if k in effects}
-    timing = out / "timing.json"
     # plots and report through spdem
     from spdem.porosity import PorosityCase
     from spdem.report import build_report
     bed_cases = [PorosityCase(c["temperature"], c["load"], c["table"]["time_load"], c["table"]["porosity"]) for c in cases
                  if len(c["table"]["time_load"]) >= 2]
-    pictures = _pictures(work, out, cases, notes)
+    main = "reduced" if "reduced" in results else next(iter(results), None)
+    pictures = _pictures(_scale_dirs(work).get(main, work) if main else work, work, out, cases, notes)
     window = None
     if cases:
         window = max(json.loads((Path(c["dir"]) / "manifest.json").read_text())["parameters"]["steady_window"] for c in cases)
     tol = max((json.loads((Path(c["dir"]) / "manifest.json").read_text())["parameters"]["steady_tol"] for c in cases), default=1e-3)
-    report = build_report(out / "report", tensile=tens["result"] if tens else None,
-                          compression=comp["result"] if comp else None, bed_cases=bed_cases,
+    r = results.get(main, {}) if main else {}
+    report = build_report(out / "report", tensile=r.get("tensile"), compression=r.get("compression"), bed_cases=bed_cases,
                           steady_window=window, steady_tol=tol, pictures=[(c, p) for c, p in pictures],
                           sources=[str(work)], title="Sub-particle DEM demo (reduced scale): results against the paper")
     summary["report"] = str(report)
     summary["pictures"] = [str(p) for _, p in pictures]
     summary["notes"] = notes
+    timing = out / "timing.json"
     (out / "summary.json").write_text(json.dumps(summary, indent=1, default=str) + "\n")
     (out / "summary.md").write_text(summary_markdown(summary, timing))
     return summary
 
 
+def _fitted(rec: dict | None, name: str) -> str:
+    if not rec:
+        return "no set"
+    fitted = rec.get("fitted_to", [])
+    return "fitted" if any(f == name or f.startswith(name + " ") for f in fitted) else "predicted"
+
+
+def _met(value: float | None, target: dict) -> str:
+    from .calibrate import Target
+    t = Target(target["name"], target["paper"], target["tolerance"], target["kind"], target["what"])
+    if value is None:
+        return "-"
+    return "met" if abs(t.error(value)) <= 1.0 else "missed"
+
+
+def _value(name: str, x: float | None) -> str:
+    if x is None:
+        return "-"
+    if "strain" in name or "elongation" in name:
+        return f"{100 * x:.2f} %"
+    if "whole" in name:
+        return f"{100 * x:.0f} %"
+    return f"{x:.3g} Pa"
+
+
+def _tolerance(t: dict) -> str:
+    if t["kind"] == "relative":
+        return f"+-{100 * t['tolerance']:.0f} %"
+    if t["kind"] == "absolute":
+        return f"+-{100 * t['tolerance']:.1f} points"
+    return f">= {100 * t['paper']:.0f} %"
+
+
 def summary_markdown(s: dict[str, Any], timing_file: Path | None = None) -> str:
-    L = ["# Demo results (reduced scale) beside the paper", ""]
-    L += ["| test | quantity | simulated | paper |", "|---|---|---|---|"]
-    for name, a in s.get("agglomerates", {}).items():
-        paper_z = PAPER.tensile_coordination if name.startswith("cylinder") else PAPER.compression_coordination
-        L.append(f"| agglomerate {name} | sub-particles | {a['n']} | {5250 if name.startswith('cylinder') else (1268 if '7.5' in name else 500)} (paper scale) |")
-        L.append(f"| agglomerate {name} | packing fraction (mean support radius) | {a['packing_fraction']:.3f} | 0.5 |")
-        L.append(f"| agglomerate {name} | core packing fraction | {a['core_packing_fraction']:.3f} | - |")
-        L.append(f"| agglomerate {name} | mean coordination (f_intactBonds) | {a['coordination']:.2f} | {paper_z} |")
-    t = s.get("tensile")
-    if t:
-        L += [f"| tensile | maximum stress | {_fmt(t['max_stress'], 'Pa')} | {PAPER.tensile_max_stress:.3g} Pa |",
-              f"| tensile | strain at maximum | {_fmt(t['strain_at_max'], '%')} | {100 * PAPER.tensile_strain_at_max:.1f} % |",
-              f"| tensile | yield (0.2 % offset) | {_fmt(t['yield_offset'], 'Pa')} | {PAPER.tensile_yield_stress:.3g} Pa |",
-              f"| tensile | elongation at failure (stress < 10 % of max) | {_fmt(t['elongation'], '%')} | {100 * PAPER.tensile_elongation:.0f} % |",
-              f"| tensile | broken bonds at the end / bonds at start | {t['broken_final']:g} / {t['intact_initial']:g} | progressive |"]
-    c = s.get("compression")
-    if c:
-        L += [f"| compression | plateau stress (strain 0.2-0.4) | {_fmt(c['plateau'], 'Pa')} | {PAPER.compression_plateau_stress:.3g} Pa |",
-              f"| compression | maximum stress | {_fmt(c['max_stress'], 'Pa')} | - |",
-              f"| compression | broken bonds per sub-particle at 40 % | {_fmt(c['broken_per_particle_at_40'])} | few |"]
+    from spdem.targets import ACCEPTANCE
+    scales = s.get("scales", {})
+    L = ["# Demo results beside the paper", "",
+         "Each number comes from the run it names, made with the parameter set it names; **fitted** means that set was fitted "
+         "to that very number (its `fitted_to` list), **predicted** that it was not. Targets: the project's tolerances "
+         "(`spdem.targets.ACCEPTANCE`).", ""]
+    head = ["quantity", "paper", "target"]
+    for scale, e in scales.items():
+        rec = e.get("set") or {}
+        head.append(f"{scale} scale (set {rec.get('name', '-')})")
+    L += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for t in s.get("targets", []):
+        row = [t["what"].split(":")[0], _value(t["name"], t["paper"]), _tolerance(t)]
+        for scale, e in scales.items():
+            v = e.get("numbers", {}).get(t["name"])
+            row.append(f"{_value(t['name'], v)}: {_met(v, t)}, {_fitted(e.get('set'), t['name'])}" if v is not None else "-")
+        L.append("| " + " | ".join(row) + " |")
     b = s.get("bed")
     if b:
-        L += [f"| bed | initial porosity (eq. 6, mean of column tops) | {b['porosity']:.3f} | {PAPER.bed_initial_porosity} |",
-              f"| bed | settling time / at rest | {b['settle_time']:.3f} s / {b['at_rest']} | until at rest |",
-              f"| bed | agglomerates x sub-particles | {b['n_agg']} x {b['atoms'] // max(1, b['n_agg'])} | 136 x 500 |"]
-    L += ["", "## Bed compression (final porosity, eq. 6)", "",
-          "| T (C) | factor | load (kPa) | porosity before load | final porosity | steady | time under load (s) | broken bonds |",
-          "|---|---|---|---|---|---|---|---|"]
+        tol = ACCEPTANCE["bed_initial_porosity"]
+        ok = "met" if abs(b["porosity"] - PAPER.bed_initial_porosity) <= tol else "missed"
+        row = ["bed initial porosity (eq. 6, H_bed where a plate laid on the bed rests)", f"{PAPER.bed_initial_porosity}",
+               f"+-{tol}", f"{b['porosity']:.3f}: {ok}, {_fitted(b.get('set'), 'bed_initial_porosity')}"]
+        row += ["- (docs/validation.md: the paper-scale bed)"] * (len(head) - 4)
+        L.append("| " + " | ".join(row) + " |")
+    for scale, e in scales.items():
+        c = e.get("compression")
+        if c:
+            L.append(f"\n{scale} scale compression: broken bonds per sub-particle at 40 % {_fmt(c['broken_per_particle_at_40'])} "
+                     f"(paper: few), maximum {_fmt(c['max_stress'], 'Pa')} at {_fmt(c['strain_at_max'], '%')}.")
+    if b:
+        L += ["", f"Bed: {b['n_agg']} agglomerates x {b['atoms'] // max(1, b['n_agg'])} sub-particles, at rest after "
+                  f"{b['settle_time']:.3f} s ({'at rest' if b['at_rest'] else 'NOT at rest'}); porosity with the mean of the "
+                  f"column tops as the surface {b.get('porosity_surface', float('nan')):.3f}."]
+    L += ["", "## Bed compression (nothing here was fitted: every number is predicted)", "",
+          "| T (C) | factor | load (kPa) | porosity at contact | final porosity | steady | time under load (s) | "
+          "mean plate force / load | rms fluctuation / load | broken bonds |",
+          "|---|---|---|---|---|---|---|---|---|---|"]
     for cs in sorted(s.get("bed_compression", []), key=lambda x: (x["temperature"], x["load"])):
+        mf = "-" if not cs.get("mean_force") else f"{cs['mean_force'] / cs['force']:.4f}"
+        rf = "-" if not cs.get("force_rms") else f"{cs['force_rms'] / cs['force']:.2f}"
         L.append(f"| {cs['temperature']:g} | {cs['factor']:g} | {cs['load']:g} | {cs['initial']:.3f} | {cs['final']:.3f} | "
-                 f"{'yes' if cs['steady'] else 'no'} | {cs['time']:.3f} | {cs['broken']:g} |")
+                 f"{'yes' if cs['steady'] else 'no'} | {cs['time']:.3f} | {mf} | {rf} | {cs['broken']:g} |")
     L += ["", "Paper: final porosity falls with load and temperature (Figure 11, trends only; no table in the text).", ""]
-    e = s.get("effects")
-    if e:
-        L += ["## Effects", "",
-              f"'Everything on' {e['scene']} deck (gravity, box walls, dumps and thermo every 100 steps) against the scene's own deck, "
-              f"measured alternately in the same run: loop-time ratio {e['ratio_loop_time']:.2f}, wall-time ratio {e['ratio_wall_time']:.2f}.", ""]
     if timing_file and Path(timing_file).is_file():
         tm = json.loads(Path(timing_file).read_text())
         L += ["## Timing (s)", "", "| stage | wall time |", "|---|---|"]

@@ -149,16 +149,14 @@ SPECIMEN_SETTINGS = {
 
 def measure_specimens(tdir: Path, values: dict[str, Any], templates: dict[str, Path], nprocs: int = 1,
                       timeout: float | None = 3600) -> dict[str, float | None]:
-    """Render and run the tensile test and the compression with ``values``; their numbers."""
-    from .analysis import compression_numbers, tensile_numbers
+    """Render and run the tensile test and the compression with ``values``; their numbers
+    (``specimen_numbers``); the frames are deleted afterwards (the tables stay)."""
     from .render import render
     from .runner import run_dir
-    from spdem.bonds import largest_bonded_cluster, read_bond_pairs
-    from spdem.dump import read_dump
 
     tdir.mkdir(parents=True, exist_ok=True)
-    shape = {"tensile": template_key("cylinder", 5.5e-3), "compression": template_key("sphere", 7.5e-3)}
-    out: dict[str, float | None] = {}
+    from spdem.targets import PAPER
+    shape = {"tensile": template_key("cylinder", PAPER.tensile_radius), "compression": template_key("sphere", PAPER.compression_radius)}
     for scene in ("tensile", "compression"):
         d = tdir / scene
         if not (d / "done.json").is_file():
@@ -166,20 +164,35 @@ def measure_specimens(tdir: Path, values: dict[str, Any], templates: dict[str, P
             r = run_dir(d, nprocs=nprocs, timeout=timeout, force=True)
             if not r.ok:
                 raise RuntimeError(f"{scene} failed: {r.message}")
-    t = tensile_numbers(tdir / "tensile")["numbers"]
-    c = compression_numbers(tdir / "compression")["numbers"]
-    out["tensile_max"] = t["max_stress"]
-    out["tensile_strain_at_max"] = t["strain_at_max"]
-    out["tensile_yield"] = t["end_of_linearity"]
-    out["tensile_elongation"] = t["elongation"] if t["elongation"] is not None else SPECIMEN_SETTINGS["tensile"]["strain_max"]
-    out["compression_plateau"] = c["plateau"]
-    frame = tdir / "compression" / "dump.compression_e0.400"
-    pairs = tdir / "compression" / "bonds.compression_e0.400"
-    out["compression_whole"] = (largest_bonded_cluster(read_bond_pairs(pairs), read_dump(frame)[-1].column("id"))
-                                if frame.is_file() and pairs.is_file() else None)
+    out = specimen_numbers(tdir)
     for scene in ("tensile", "compression"):        # keep tables, drop frames
         for f in (tdir / scene).glob("dump.*"):
             f.unlink()
+    return out
+
+
+def specimen_numbers(tdir: Path) -> dict[str, float | None]:
+    """The numbers of the targets (``TARGETS``) from finished runs tdir/tensile and
+    tdir/compression (either may be missing: its numbers are then absent)."""
+    from .analysis import compression_numbers, tensile_numbers
+    from spdem.bonds import largest_bonded_cluster, read_bond_pairs
+    from spdem.dump import read_dump
+
+    out: dict[str, float | None] = {}
+    if (tdir / "tensile" / "tensile.txt").is_file():
+        t = tensile_numbers(tdir / "tensile")["numbers"]
+        out["tensile_max"] = t["max_stress"]
+        out["tensile_strain_at_max"] = t["strain_at_max"]
+        out["tensile_yield"] = t["end_of_linearity"]
+        strain_end = float(tensile_numbers(tdir / "tensile")["table"]["strain"][-1])
+        out["tensile_elongation"] = t["elongation"] if t["elongation"] is not None else strain_end
+    if (tdir / "compression" / "compression.txt").is_file():
+        c = compression_numbers(tdir / "compression")["numbers"]
+        out["compression_plateau"] = c["plateau"]
+        frame = tdir / "compression" / "dump.compression_e0.400"
+        pairs = tdir / "compression" / "bonds.compression_e0.400"
+        out["compression_whole"] = (largest_bonded_cluster(read_bond_pairs(pairs), read_dump(frame)[-1].column("id"))
+                                    if frame.is_file() and pairs.is_file() else None)
     return out
 
 
@@ -322,7 +335,8 @@ def _pareto(x: np.ndarray, y: np.ndarray) -> np.ndarray:
 
 def calibrate(set_out: str, resolution: float, trials: int, out: Path, jobs: int = 1, seed: int = 1,
               bed: bool = True, envelope: float | None = None, sets_dir: Path = SETS_DIR,
-              progress: bool = True, timeout: float | None = 3600) -> dict[str, Any]:
+              progress: bool = True, timeout: float | None = 3600,
+              enqueue: list[dict[str, float]] | None = None) -> dict[str, Any]:
     """Both stages (module notes); returns the summary written to ``out/calibration.json``."""
     import optuna
 
@@ -363,6 +377,11 @@ def calibrate(set_out: str, resolution: float, trials: int, out: Path, jobs: int
     study = optuna.create_study(study_name=set_out, storage=storage, load_if_exists=True, direction="minimize",
                                 sampler=optuna.samplers.TPESampler(seed=seed, multivariate=True, n_startup_trials=min(20, trials)))
     fixed = {**sv, "shear_yield": True, "twisting_factor": 0.5}
+    known = {json.dumps(t.params, sort_keys=True) for t in study.trials}
+    for params in (enqueue or []):          # start points given by hand (e.g. from a bundle-model estimate)
+        if json.dumps(params, sort_keys=True) not in known:
+            study.enqueue_trial(params)
+            log(f"enqueued {params}")
 
     def objective(trial: "optuna.Trial") -> float:
         def suggest(d: Dim) -> float:

@@ -36,10 +36,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from spdem.targets import PAPER
+
 from .errors import SceneError
 
 # Paper section 3: coordination numbers of its sphere and its cylinder
-PAPER_COORDINATION = {"sphere": 5.27, "cylinder": 5.26}
+PAPER_COORDINATION = {"sphere": PAPER.compression_coordination, "cylinder": PAPER.tensile_coordination}
 
 
 @dataclass(frozen=True)

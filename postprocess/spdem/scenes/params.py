@@ -40,18 +40,21 @@ import re
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from spdem.targets import PAPER
+
 from .errors import SceneError
 
-# ---------------------------------------------------------------- paper, Table 1 and 2
-PAPER_R_SUB = 5.5e-4        # m
-PAPER_R_AGG = 5.5e-3        # m (bed agglomerates)
-PAPER_DENSITY = 900.0       # kg/m3
-PAPER_KN = 8.0e4            # N/m
-PAPER_RNB = 1.6             # N
-PAPER_RTB = 1.6             # N
-PAPER_MU = 0.04
-PAPER_DT = 1.0e-7           # s (Table 1; decks use the dt rule below)
-TABLE2 = {30.0: 1.0, 35.0: 0.12, 37.0: 0.05, 39.0: 0.015}
+# ---------------------------------------------------------------- paper, Table 1 and 2 (spdem.targets)
+PAPER_R_SUB = PAPER.sub_particle_radius          # m
+PAPER_R_AGG = PAPER.bed_agglomerate_radius       # m (bed agglomerates)
+PAPER_DENSITY = PAPER.density                    # kg/m3
+PAPER_KN = PAPER.normal_stiffness                # N/m
+PAPER_RNB = PAPER.normal_bond_strength           # N
+PAPER_RTB = PAPER.tangential_bond_strength       # N
+PAPER_MU = PAPER.sliding_friction
+PAPER_DT = PAPER.time_step                       # s (decks use the dt rule below)
+TABLE2 = dict(PAPER.table2)
+# the log-linear fit of Table 2's three softened points (made here, not in the paper)
 FIT_SLOPE = -0.52           # 1/C, ln f = FIT_SLOPE (T - FIT_T0)
 FIT_T0 = 31.0               # C, softening start of the fit
 T_RANGE = (30.0, 39.0)

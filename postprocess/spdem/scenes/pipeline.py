@@ -16,16 +16,19 @@ import time
 from pathlib import Path
 from typing import Any
 
+from spdem.targets import PAPER
+
 from .errors import SceneError
 from .render import render
-from .runner import render_sweep, run_dir, run_many, summary
+from .runner import render_stages, render_sweep, run_dir, run_many, summary
 from .scenes import library_template
 from .spheres import measure, read_spheres
 
 TEMPLATE_SPECS = {
-    "sphere_R5.5mm": dict(shape="sphere", radius=5.5e-3),
-    "sphere_R7.5mm": dict(shape="sphere", radius=7.5e-3),
-    "cylinder_R5.5mm": dict(shape="cylinder", radius=5.5e-3, length=0.077),
+    f"sphere_R{PAPER.bed_agglomerate_radius * 1e3:g}mm": dict(shape="sphere", radius=PAPER.bed_agglomerate_radius),
+    f"sphere_R{PAPER.compression_radius * 1e3:g}mm": dict(shape="sphere", radius=PAPER.compression_radius),
+    f"cylinder_R{PAPER.tensile_radius * 1e3:g}mm": dict(shape="cylinder", radius=PAPER.tensile_radius,
+                                                       length=PAPER.tensile_length),
 }
 
 
@@ -161,15 +164,26 @@ def _log(msg: str) -> None:
 
 def demo(out: Path, work: Path, loads: list[float], temperatures: list[float], extra_temperatures: list[float],
          extra_loads: list[float], nprocs: int = 2, jobs: int = 2, budget: float = 1200.0,
-         bed_values: dict | None = None, scale_values: dict | None = None, load_values: dict | None = None) -> int:
-    """The reduced-scale pipeline end to end; returns 0 if every run succeeded."""
+         bed_values: dict | None = None, load_values: dict | None = None, reduced_set: str = "reduced5",
+         paper_set: str | None = None) -> int:
+    """The reduced-scale reproduction end to end; returns 0 if every run succeeded.
+
+    1. specimens and the bed, all at once (``jobs`` at a time): tensile and compression with the
+       calibrated reduced set and with the paper-scale set (Table 1 kept), the bed of 136
+       agglomerates with the reduced set;
+    2. one softening ramp per temperature, then every load branching from it;
+    3. more temperatures if the time budget allows; 4. numbers, plots, pictures, summary."""
     from .analysis import postprocess
+    from .psets import set_path
 
     t0 = time.time()
     out, work = Path(out), Path(work)
     out.mkdir(parents=True, exist_ok=True)
     work.mkdir(parents=True, exist_ok=True)
-    sv = dict(scale_values or {"scale": "reduced"})
+    if paper_set is None:
+        paper_set = "paper" if _set_exists("paper") else "table1"
+    for name in (reduced_set, paper_set):
+        set_path(name)          # a clear error now rather than after the first runs
     timing: dict[str, float] = {}
     failures: list[str] = []
 
@@ -177,80 +191,58 @@ def demo(out: Path, work: Path, loads: list[float], temperatures: list[float], e
         timing[name] = round(time.time() - t, 1)
         _log(f"{name}: {timing[name]} s (total {time.time() - t0:.0f} s)")
 
-    # 1. agglomerate templates
-    t = time.time()
-    made = make_templates(sv["scale"], work / "agglomerates", nprocs=1, jobs=jobs,
-                          sub_per_radius=sv.get("sub_per_radius"), install=False)
-    stage("agglomerates", t)
-    tpl = {k: v["template"] for k, v in made.items()}
-
-    # 2. tensile and compression
+    # 1. specimens (both scales) and the bed, in one pool
     t = time.time()
     dirs = []
-    for scene, key in (("tensile", "cylinder_R5.5mm"), ("compression", "sphere_R7.5mm")):
-        d = work / scene
-        if not (d / "done.json").is_file():
-            render(scene, {**sv, "template": tpl[key]}, d)
-        dirs.append(d)
-    res = run_many(dirs, nprocs=1, jobs=jobs, desc="specimens")
-    failures += [str(r.rundir) for r in res if not r.ok]
-    stage("tensile+compression", t)
-
-    # 3. bed generation
-    t = time.time()
+    for scale, sname in (("reduced", reduced_set), ("paper", paper_set)):
+        for scene, extra in (("tensile", {"strain_max": 0.1}), ("compression", {})):
+            d = work / scale / scene
+            if not (d / "done.json").is_file():
+                render(scene, {"set": sname, **extra}, d)
+            dirs.append(d)
     bed = work / "bed_generation"
     if not (bed / "done.json").is_file():
-        render("bed_generation", {**sv, "template": tpl["sphere_R5.5mm"], **(bed_values or {})}, bed)
-    r = run_dir(bed, nprocs=nprocs)
-    stage("bed_generation", t)
-    if not r.ok:
-        _log(f"bed generation failed: {r.message}")
-        failures.append(str(bed))
-    else:
-        # 4. bed compression sweep
+        render("bed_generation", {"set": reduced_set, **(bed_values or {})}, bed)
+    # the paper-scale tensile test and the bed are the long ones: they start first
+    order = [work / "paper" / "tensile", bed] + [d for d in dirs if d.name != "tensile" or d.parent.name != "paper"]
+    res = run_many(order, nprocs=1, jobs=jobs, desc="specimens and bed")
+    failures += [str(r.rundir) for r in res if not r.ok]
+    stage("specimens+bed", t)
+
+    if (bed / "done.json").is_file():
+        # 2. bed compression: a ramp per temperature, then the loads
         t = time.time()
-        base = {**sv, "bed": str(bed), **(load_values or {})}
+        base = {"bed": str(bed), **(load_values or {})}
         sweep_dir = work / "bed_compression"
-        dirs = render_sweep("bed_compression", base, {"temperature": temperatures, "load": loads}, sweep_dir)
-        # single-rank runs, all at once: with 3 runs on 2 cores the work is shared evenly
-        # (finished in 3/2 of one run) instead of two rounds (2 runs, then 1 with a core idle)
-        res = run_many(dirs, nprocs=1, jobs=max(jobs, len(dirs)), desc="bed compression")
-        _log("bed compression:\n" + summary(res))
+        res = _run_stages(render_stages("bed_compression", base, {"temperature": temperatures, "load": loads}, sweep_dir),
+                          jobs, "bed compression")
         failures += [str(x.rundir) for x in res if not x.ok]
         stage("bed_compression", t)
-        # 5. more temperatures if they fit
+        # 3. more temperatures if they fit: core-seconds of one load run, then n at once
         if extra_temperatures:
-            # core-seconds of one run (the runs above shared `jobs` cores), then n runs at once
-            per_run = max((x.wall for x in res if not x.skipped), default=0.0) * min(1.0, jobs / max(1, len(dirs)))
+            loads_done = [x for x in res if not x.skipped and x.rundir.parent == sweep_dir and not x.rundir.name.startswith("ramp")]
+            per_run = max((x.wall for x in loads_done), default=0.0) * min(1.0, jobs / max(1, len(loads_done)))
             n = len(extra_temperatures) * len(extra_loads)
-            need = per_run * max(1.0, n / max(1, jobs))
-            left = budget - (time.time() - t0) - 120.0
+            need = per_run * max(1.0, n / max(1, jobs)) + 30.0
+            left = budget - (time.time() - t0) - 90.0
             if need <= left:
                 t = time.time()
-                dirs = render_sweep("bed_compression", base, {"temperature": extra_temperatures, "load": extra_loads}, sweep_dir)
-                res = run_many(dirs, nprocs=1, jobs=max(jobs, len(dirs)), desc="bed compression (more T)")
-                _log("bed compression (more temperatures):\n" + summary(res))
+                res = _run_stages(render_stages("bed_compression", base, {"temperature": extra_temperatures,
+                                                                          "load": extra_loads}, sweep_dir),
+                                  jobs, "bed compression (more T)")
                 failures += [str(x.rundir) for x in res if not x.ok]
                 stage("bed_compression_more_T", t)
             else:
                 _log(f"skipping {extra_temperatures} C: about {need:.0f} s needed, {left:.0f} s left in the budget")
                 timing["bed_compression_more_T_skipped_need_s"] = round(need, 1)
+    else:
+        failures.append(str(bed))
 
-    # 6. effects: lean deck against 'everything on'
-    t = time.time()
-    try:
-        eff = effects_saving(work / "effects", "tensile", repeats=1, nprocs=1,
-                             values={**sv, "template": tpl["cylinder_R5.5mm"]})
-    except SceneError as exc:
-        _log(f"effects comparison failed: {exc}")
-        eff = None
-    stage("effects", t)
-
-    # 7. post-processing
+    # 4. post-processing
     t = time.time()
     (out / "timing.json").write_text(json.dumps(dict(timing=timing, failures=failures, nprocs=nprocs, jobs=jobs), indent=1) + "\n")
     try:
-        postprocess(work, out, effects=eff)
+        postprocess(work, out)
     except Exception as exc:  # noqa: BLE001 - report, keep the runs
         _log(f"post-processing failed: {type(exc).__name__}: {exc}")
         failures.append("postprocess")
@@ -264,3 +256,21 @@ def demo(out: Path, work: Path, loads: list[float], temperatures: list[float], e
         (out / "summary.md").write_text(summary_markdown(json.loads((out / "summary.json").read_text()), out / "timing.json"))
     _log(f"done in {timing['total']} s; failures: {failures or 'none'}")
     return 0 if not failures else 1
+
+
+def _set_exists(name: str) -> bool:
+    from .psets import SETS_DIR
+    return (SETS_DIR / f"{name}.toml").is_file()
+
+
+def _run_stages(stages: list[list[Path]], jobs: int, desc: str) -> list:
+    """Run the stages of a sweep one after the other, each's runs ``jobs`` at a time (single
+    rank: with more runs than cores they share the cores evenly)."""
+    res: list = []
+    for k, st in enumerate(stages):
+        r = run_many(st, nprocs=1, jobs=max(jobs, len(st)), desc=f"{desc} ({k + 1}/{len(stages)})")
+        _log(f"{desc} stage {k + 1}:\n" + summary(r))
+        res += r
+        if any(not x.ok for x in r):
+            break
+    return res

@@ -30,6 +30,8 @@ from typing import Any, Callable
 
 import numpy as np
 
+from spdem.targets import PAPER
+
 from . import params as P
 from .errors import SceneError
 from .spheres import read_spheres
@@ -304,8 +306,8 @@ class Agglomerate(Scene):
     template = "agglomerate.in.j2"
     params = {
         "shape": Param("sphere", "sphere (bed, compression) or cylinder (tensile specimen, axis x)", "choice", ("sphere", "cylinder")),
-        "radius": Param(5.5e-3, "sphere / cylinder radius (m)", positive=True, unit="m"),
-        "length": Param(0.077, "cylinder length (m)", positive=True, unit="m"),
+        "radius": Param(PAPER.bed_agglomerate_radius, "sphere / cylinder radius (m)", positive=True, unit="m"),
+        "length": Param(PAPER.tensile_length, "cylinder length (m)", positive=True, unit="m"),
         "packing_fraction": Param(0.5, "sub-particle volume / shape volume (sets the number of sub-particles)", positive=True),
         "insert_fraction": Param(0.15, "volume fraction of the loose insertion", positive=True),
         "compaction_accel": Param(200.0, "body acceleration towards the centre/axis (m/s2)", positive=True),
@@ -379,7 +381,7 @@ class Tensile(Scene):
     template = "tensile.in.j2"
     params = {
         "template": Param(None, "cylinder sphere file (default: templates/agglomerates/ for the scale)", "path"),
-        "pull_speed": Param(0.1, "speed of each end layer, outwards (m/s)", positive=True, unit="m/s"),
+        "pull_speed": Param(PAPER.tensile_pull_speed, "speed of each end layer, outwards (m/s)", positive=True, unit="m/s"),
         "end_layer": Param(2.0, "thickness of each end layer, in sub-particle radii", positive=True),
         "strain_max": Param(0.12, "run until this engineering strain", positive=True),
         "output_strain": Param(0.001, "table/thermo interval in strain", positive=True),
@@ -389,7 +391,7 @@ class Tensile(Scene):
     def context(self, v, rundir=None):
         ctx = self.base(v)
         mat = ctx["mat"]
-        sf = _template_for(v, "cylinder", 5.5e-3)
+        sf = _template_for(v, "cylinder", PAPER.tensile_radius)
         ext = sf.extent()
         L0 = float(ext[0, 1] - ext[0, 0])
         R = float(sf.header.get("radius", max(abs(ext[1]).max(), abs(ext[2]).max())))
@@ -465,7 +467,7 @@ class Compression(Scene):
         mat = ctx["mat"]
         if v["strain_max"] >= 0.9:
             raise SceneError("strain_max", f"must be below 0.9, got {v['strain_max']:g}")
-        sf = _template_for(v, "sphere", 7.5e-3)
+        sf = _template_for(v, "sphere", PAPER.compression_radius)
         ext = sf.extent()
         H0 = float(ext[2, 1] - ext[2, 0])
         R = float(sf.header.get("radius", 0.5 * H0))
@@ -533,12 +535,12 @@ class BedGeneration(Scene):
     template = "bed_generation.in.j2"
     params = {
         "template": Param(None, "agglomerate sphere file, radius 5.5 mm (default: templates/agglomerates/ for the scale)", "path"),
-        "n_agg": Param(136, "number of agglomerates", "int", positive=True),
+        "n_agg": Param(PAPER.bed_n_agglomerates, "number of agglomerates", "int", positive=True),
         "placement": Param("deposit", "deposit: copies placed one at a time (lowest of random drops, then a frictionless "
                                       "relaxation, spdem.scenes.packing) and settled; insert: LIGGGHTS insert/pack at random "
                                       "in the whole cylinder, then a fall", "choice", ("deposit", "insert")),
-        "cyl_radius": Param(0.0255, "cylinder radius (m)", positive=True, unit="m"),
-        "cyl_height": Param(0.165, "height of the insertion cylinder (m)", positive=True, unit="m"),
+        "cyl_radius": Param(PAPER.bed_cylinder_radius, "cylinder radius (m)", positive=True, unit="m"),
+        "cyl_height": Param(PAPER.bed_cylinder_height, "height of the insertion cylinder (m)", positive=True, unit="m"),
         "insert_velocity": Param(1.0, "initial downward speed of the inserted agglomerates (m/s; shortens the fall)", nonneg=True, unit="m/s"),
         "gravity": Param(9.81, "gravity (m/s2)", positive=True),
         "ke_ratio": Param(1e-3, "at rest: kinetic energy of the sub-particles below this fraction of the bed's potential energy M g H/2", positive=True),
@@ -560,8 +562,8 @@ class BedGeneration(Scene):
     def context(self, v, rundir=None):
         ctx = self.base(v)
         mat = ctx["mat"]
-        sf = _template_for(v, "sphere", 5.5e-3)
-        r_agg = float(sf.header.get("radius", 5.5e-3))
+        sf = _template_for(v, "sphere", PAPER.bed_agglomerate_radius)
+        r_agg = float(sf.header.get("radius", PAPER.bed_agglomerate_radius))
         rb = float(max(abs(sf.extent()).max(), 1e-9))
         if v["cyl_radius"] < 1.5 * rb:
             raise SceneError("cyl_radius", f"{v['cyl_radius']:g} m is too small for agglomerates of bounding radius {rb:g} m")
