@@ -115,6 +115,13 @@ enum NumberKeyword {
   MAX_OVERLAP,            // overlap guard, fraction of the smaller radius
   STRENGTH_WEIBULL,       // Weibull modulus m of the bond strengths (0: no scatter)
   STRENGTH_SEED,          // seed of the bond strength draw
+  CREEP_TIME,             // Maxwell time tau0 of the bond creep at f = 1 (0: no creep)
+  CREEP_EXPONENT,         // tau(f) = tau0 f^q
+  CREEP_YIELD,            // creep only beyond this fraction of the bond's strengths
+  CREEP_MAX_STRETCH,      // a bond crept longer than (1 + this) x its formed length breaks
+  CREEP_MIN_LENGTH,       // the rest length never creeps below this fraction of its formed length
+  ADHESION_AGE,           // new contacts bond after touching this long (s)
+  ADHESION_STRENGTH,      // strength of a bond formed by adhesion, fraction of R_NB, R_TB
   N_NUMBER_KEYWORDS
 };
 
@@ -137,6 +144,13 @@ inline const NumberSpec &number_spec(int k)
     { "maxOverlap",              0.5,   0.0,     true,  "> 0 (a fraction of the smaller radius)" },
     { "bondStrengthWeibull",     0.0,   0.0,     false, ">= 0 (the Weibull modulus m of the bond strengths; 0: no scatter)" },
     { "bondStrengthSeed",        1.0,   0.0,     false, "an integer >= 0" },
+    { "bondCreepTime",           0.0,   0.0,     false, ">= 0 (s; the bonds' Maxwell time at temperatureFactor 1, 0: no creep)" },
+    { "bondCreepExponent",       1.0,   -1.0e3,  false, "a number (tau = bondCreepTime f^q)" },
+    { "bondCreepYield",          0.5,   0.0,     false, ">= 0 (a fraction of the bond's strengths)" },
+    { "bondCreepMaxStretch",     0.2,   0.0,     true,  "> 0 (a fraction of the bond's formed length)" },
+    { "bondCreepMinLength",      1.0,   0.0,     true,  "> 0 and <= 1 (a fraction of the bond's formed length)" },
+    { "adhesionAge",             0.0,   0.0,     false, ">= 0 (s)" },
+    { "adhesionStrength",        0.5,   0.0,     false, ">= 0 (a fraction of R_NB and R_TB)" },
   };
   return table[k];
 }
@@ -149,6 +163,7 @@ enum SwitchKeyword {
   BOND_REFERENCE_FORMATION, // rest length = distance at formation (else r_i + r_j)
   BOND_HEALING,             // a broken bond may form again while formation is on
   BOND_SHEAR_YIELD,         // eq. 5 read literally: slip back to mu F_N, the bond holds
+  BOND_ADHESION,            // sub-particles of an agglomerate touching after formation bond again
   N_SWITCH_KEYWORDS
 };
 
@@ -166,6 +181,7 @@ inline const SwitchSpec &switch_spec(int k)
     { "bondReferenceFormation",    false },
     { "bondHealing",               false },
     { "bondShearYield",            false },
+    { "bondAdhesion",              false },
   };
   return table[k];
 }

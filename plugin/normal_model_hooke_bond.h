@@ -50,6 +50,10 @@ NORMAL_MODEL(HOOKE_BOND,hooke/bond,20)
 #include "hooke_bond_parameters.h"
 #include "hooke_bond_scatter.h"
 
+// the pair law's parts, inlined into pair_force whatever the inliner's size limits say (the
+// per-pair cost of the split law is that of one function: benchmarks/contact_kernel.py)
+#define HOOKE_BOND_HOT __attribute__((always_inline))
+
 namespace LIGGGHTS {
 namespace ContactModels
 {
@@ -68,7 +72,7 @@ namespace ContactModels
       NormalModelBase(lmp, hsetup, c),
       k_n(NULL), k_t(NULL), gamma_n(NULL), gamma_t(NULL), coeff_frict(NULL),
       strength_n(NULL), strength_t(NULL),
-      factor(1.0), factor_var(-1), h_strength(-1), bond_form_until(0), forming(false), damping_scale(1.0),
+      factor(1.0), factor_var(-1), h_strength(-1), h_length0(-1), h_age(-1), fix_adhered(NULL), bond_form_until(0), forming(false), damping_scale(1.0),
       fix_agglomerate(NULL), fix_broken(NULL), fix_intact(NULL),
       fix_broken_tension(NULL), fix_broken_shear(NULL),
       m_min(0.0), kn_max(0.0), kt_max(0.0), gamma_over_sqrt_kn(0.0), zeta_base(0.0), dt_crit_base(0.0)
@@ -137,12 +141,28 @@ namespace ContactModels
         error->all(FLERR, "model hooke/bond: bondStrengthWeibull below 0.5 makes the strongest bonds more than 100 times "
                           "the mean strength; use m >= 0.5 (brittle solids: 5-20) or 0 (no scatter)");
       opt.strength_seed = static_cast<uint64_t>(seed);
-      h_strength = opt.weibull_m > 0.0 ? hsetup->add_history_value("bond_strength_factor", "0") : -1;
+      // creep (Bingham-Maxwell rest-length flow) and adhesion of new contacts
+      opt.creep_time = keywords.number[CREEP_TIME];
+      opt.creep_exponent = keywords.number[CREEP_EXPONENT];
+      opt.creep_yield = keywords.number[CREEP_YIELD];
+      opt.creep_max_stretch = keywords.number[CREEP_MAX_STRETCH];
+      opt.creep_min_length = keywords.number[CREEP_MIN_LENGTH];
+      opt.adhesion = keywords.on[BOND_ADHESION];
+      opt.adhesion_age = keywords.number[ADHESION_AGE];
+      opt.adhesion_strength = keywords.number[ADHESION_STRENGTH];
+      if (opt.creep_min_length > 1.0)
+        error->all(FLERR, "model hooke/bond: bondCreepMinLength must be at most 1 (a fraction of the bond's formed length)");
+      // optional history values: only the laws switched on add theirs
+      const bool per_bond_strength = opt.weibull_m > 0.0 || opt.adhesion;
+      h_strength = per_bond_strength ? hsetup->add_history_value("bond_strength_factor", "0") : -1;
+      h_length0 = opt.creep_time > 0.0 ? hsetup->add_history_value("bond_length_formed", "0") : -1;
+      h_age = opt.adhesion ? hsetup->add_history_value("contact_age", "0") : -1;
 
       fix_broken         = per_atom_counter("brokenBonds");
       fix_intact         = per_atom_counter("intactBonds");
       fix_broken_tension = per_atom_counter("brokenBondsTension");
       fix_broken_shear   = per_atom_counter("brokenBondsShear");
+      fix_adhered        = opt.adhesion ? per_atom_counter("adhesionBonds") : NULL;
     }
 
     void connectToProperties(PropertyRegistry & registry)
@@ -197,8 +217,10 @@ namespace ContactModels
       // is not visited and its history is dropped. Breaking happens at most at a
       // separation (1 + bondGap + stretch) * radsum; add 2 % of radsum, far more than
       // a pair moves in one step.
-      if (h_strength >= 0) stretch_max *= weibull_max_factor(opt.weibull_m);
-      neighbor->register_contact_dist_factor(1.0 + opt.bond_gap + stretch_max + 0.02);
+      if (opt.weibull_m > 0.0) stretch_max *= weibull_max_factor(opt.weibull_m);
+      // a crept bond may be up to (1 + max stretch) times its formed length before it breaks
+      const double crept = opt.creep_time > 0.0 ? (1.0 + opt.bond_gap) * opt.creep_max_stretch : 0.0;
+      neighbor->register_contact_dist_factor(1.0 + opt.bond_gap + crept + stretch_max + 0.02);
 
       if (factor_var >= 0) {
         factor_var = input->variable->find(factor_name);
@@ -236,6 +258,12 @@ namespace ContactModels
         }
       }
       damping_scale = opt.damping_follows_factor ? sqrt(factor) : 1.0;
+      // creep: the part of a bond's elastic force beyond its yield force decays by this
+      // factor over one step (exact for a separation held over the step), tau = tau0 f^q
+      if (opt.creep_time > 0.0) {
+        pass.creep_tau = opt.creep_time * pow(factor, opt.creep_exponent);
+        pass.creep_decay = exp(-update->dt / pass.creep_tau);
+      }
       // arrays and numbers the pair loop reads, fetched once per pass
       pass.omega = atom->omega; pass.rmass = atom->rmass; pass.mass = atom->mass;
       pass.nlocal = atom->nlocal; pass.dt = update->dt;
@@ -277,7 +305,9 @@ namespace ContactModels
         if (scdata.contact_flags) *scdata.contact_flags &= ~CONTACT_NORMAL_MODEL;
         double *hist = scdata.contact_history;
         hist[h_shear] = hist[h_shear + 1] = hist[h_shear + 2] = 0.0;
+        if (h_age >= 0) hist[h_age] = 0.0;
       } else if (scdata.contact_flags) {
+        if (h_age >= 0) scdata.contact_history[h_age] = 0.0;   // apart: a new contact starts its age again
         // broken pair apart: keep the record while it stays in range, so it cannot re-bond
         *scdata.contact_flags |= CONTACT_NORMAL_MODEL;
       }
@@ -312,6 +342,8 @@ namespace ContactModels
       int state = static_cast<int>(hist[h_state]);
       if (state != BONDED && update_state && may_form(state, g.r, d))
         state = form_bond(hist, g.r, d);
+      if (state != BONDED && h_age >= 0 && touching && update_state && adheres(hist, d))
+        state = adhere(hist, d);
       if (state != BONDED && !touching) {
         // formation window open but no bond made: a separated unbonded pair
         if (d.contact_flags && state == UNBONDED) *d.contact_flags &= ~CONTACT_NORMAL_MODEL;
@@ -330,6 +362,7 @@ namespace ContactModels
 
       PairForce f;
       if (state == BONDED) {
+        if (h_length0 >= 0 && update_springs) creep(hist, g.r, c);
         state = bonded_law(hist, g, c, update_springs, f);
         if (state == BONDED) {
           if (update_state) count_intact(d.i, d.j);
@@ -349,7 +382,7 @@ namespace ContactModels
 
     // Bond formation: only while formation is on, between sub-particles of one
     // agglomerate within the gap, never for a broken pair (unless bondHealing).
-    inline bool may_form(int state, double r, const SurfacesCloseData & d) const
+    HOOKE_BOND_HOT inline bool may_form(int state, double r, const SurfacesCloseData & d) const
     {
       return forming && (state == UNBONDED || opt.healing)
              && r <= (1.0 + opt.bond_gap) * d.radsum && same_agglomerate(d.i, d.j);
@@ -357,19 +390,21 @@ namespace ContactModels
 
     // A new bond: rest length r_i + r_j or the distance at formation, springs unloaded,
     // and (scatter on) its strength factor, drawn from the two atom ids.
-    inline int form_bond(double *hist, double r, const SurfacesCloseData & d) const
+    HOOKE_BOND_HOT inline int form_bond(double *hist, double r, const SurfacesCloseData & d) const
     {
       const double radsum = d.radsum;
       hist[h_state] = BONDED;
       if (h_strength >= 0)
-        hist[h_strength] = HookeBond::bond_strength_factor(atom->tag[d.i], atom->tag[d.j], opt.weibull_m, opt.strength_seed);
+        hist[h_strength] = opt.weibull_m > 0.0 ?
+          HookeBond::bond_strength_factor(atom->tag[d.i], atom->tag[d.j], opt.weibull_m, opt.strength_seed) : 1.0;
       hist[h_length] = opt.reference_formation ? r : radsum;
+      if (h_length0 >= 0) hist[h_length0] = hist[h_length];
       for (int k = 0; k < 3; k++) hist[h_shear + k] = hist[h_roll + k] = 0.0;
       hist[h_twist] = 0.0;
       return BONDED;
     }
 
-    inline Coefficients coefficients(int itype, int jtype, double meff) const
+    HOOKE_BOND_HOT inline Coefficients coefficients(int itype, int jtype, double meff) const
     {
       Coefficients c;
       const double f = factor;
@@ -387,7 +422,7 @@ namespace ContactModels
     // tangential spring up to mu F_N + R_TB (eq. 5), beyond which the bond breaks or, with
     // bondShearYield, slips back to mu F_N and holds. Returns the new state; the force
     // is set only for a bond that holds.
-    inline int bonded_law(double *hist, const Geometry & g, const Coefficients & c,
+    HOOKE_BOND_HOT inline int bonded_law(double *hist, const Geometry & g, const Coefficients & c,
                           bool update_springs, PairForce & f) const
     {
       double * const shear = &hist[h_shear];
@@ -395,6 +430,8 @@ namespace ContactModels
       const double Fn_el = c.kn * (hist[h_length] - g.r);   // > 0 compression, < 0 tension
       const double w = h_strength >= 0 ? hist[h_strength] : 1.0;   // this bond's strength factor
       if (-Fn_el > w * c.strength_n) return BROKEN_TENSION;      // eq. 4: tension beyond R_NB
+      if (h_length0 >= 0 && hist[h_length] > (1.0 + opt.creep_max_stretch) * hist[h_length0])
+        return BROKEN_TENSION;                                   // crept beyond its largest stretch
       const bool slip = Ft_el > c.mu * Fn_el + w * c.strength_t; // eq. 5: beyond mu F_N + R_TB
       if (slip && !opt.shear_yield) return BROKEN_SHEAR;
       f.normal = Fn_el - c.gamman * g.vn;
@@ -406,8 +443,60 @@ namespace ContactModels
       return BONDED;
     }
 
+    // ------------------------------------------------------------------ creep
+    // Bingham-Maxwell rest-length flow (bondCreepTime tau0 > 0): the part of a bond's elastic
+    // force beyond its yield force F_y relaxes with the Maxwell time tau = tau0 f^q,
+    //   d(d0)/dt = -(F - F_y)/eta  for F > F_y (compression; tension alike), eta = tau K_N,
+    // integrated exactly over a step with the separation held: F - F_y -> (F - F_y) e^(-dt/tau).
+    // The same for the shear spring with K_T and R_TB (eta_t = tau K_T). A rest length never
+    // creeps below bondCreepMinLength times the bond's formed length (default 1: tension and
+    // shear creep, compression does not; below 1 the agglomerate may densify, so far).
+    __attribute__((noinline)) void creep(double *hist, double r, const Coefficients & c) const
+    {
+      const double w = h_strength >= 0 ? hist[h_strength] : 1.0;
+      const double Fy = opt.creep_yield * w * c.strength_n;
+      const double F = c.kn * (hist[h_length] - r);        // > 0 compression
+      if (F > Fy)       hist[h_length] = r + (Fy + (F - Fy) * pass.creep_decay) / c.kn;
+      else if (F < -Fy) hist[h_length] = r + (-Fy + (F + Fy) * pass.creep_decay) / c.kn;
+      const double floor_length = opt.creep_min_length * hist[h_length0];
+      if (hist[h_length] < floor_length) hist[h_length] = floor_length;
+      double * const shear = &hist[h_shear];
+      const double Ft = c.kt * norm3(shear), Fyt = opt.creep_yield * w * c.strength_t;
+      if (Ft > Fyt) {
+        const double scale = (Fyt + (Ft - Fyt) * pass.creep_decay) / Ft;
+        shear[0] *= scale; shear[1] *= scale; shear[2] *= scale;
+      }
+    }
+
+    // ------------------------------------------------------------------ adhesion
+    // Adhesion of new contacts (bondAdhesion on): two sub-particles of one agglomerate that
+    // touch, unbonded or after their bond broke, for adhesionAge seconds bond again, with the
+    // rest length r_i + r_j (never the compressed distance: no ratchet) and adhesionStrength
+    // times R_NB and R_TB (times the scatter factor).
+    __attribute__((noinline)) bool adheres(double *hist, const SurfacesCloseData & d) const
+    {
+      if (!same_agglomerate(d.i, d.j)) return false;
+      if (d.shearupdate) hist[h_age] += pass.dt;
+      return hist[h_age] >= opt.adhesion_age;
+    }
+
+    __attribute__((noinline)) int adhere(double *hist, const SurfacesCloseData & d)
+    {
+      hist[h_state] = BONDED;
+      hist[h_length] = d.radsum;
+      if (h_length0 >= 0) hist[h_length0] = d.radsum;
+      for (int k = 0; k < 3; k++) hist[h_shear + k] = hist[h_roll + k] = 0.0;
+      hist[h_twist] = 0.0;
+      const double w = opt.weibull_m > 0.0 ?
+        HookeBond::bond_strength_factor(atom->tag[d.i], atom->tag[d.j], opt.weibull_m, opt.strength_seed) : 1.0;
+      hist[h_strength] = opt.adhesion_strength * w;
+      hist[h_age] = 0.0;
+      count(fix_adhered, d.i, d.j);
+      return BONDED;
+    }
+
     // Unbonded contact: Hooke without tension, Coulomb friction mu F_N.
-    inline void unbonded_law(double *shear, const Geometry & g, const Coefficients & c,
+    HOOKE_BOND_HOT inline void unbonded_law(double *shear, const Geometry & g, const Coefficients & c,
                              bool update_springs, PairForce & f) const
     {
       const double Ft_el = c.kt * norm3(shear);
@@ -422,7 +511,7 @@ namespace ContactModels
     }
 
     // Force on i (j: the opposite) and the torques of the tangential force.
-    static inline void apply(const PairForce & f, const Geometry & g, ForceData & fi, ForceData & fj)
+    static HOOKE_BOND_HOT inline void apply(const PairForce & f, const Geometry & g, ForceData & fi, ForceData & fj)
     {
       const double *en = g.en, *ft = f.tangential;
       const double F0 = f.normal * en[0] + ft[0], F1 = f.normal * en[1] + ft[1], F2 = f.normal * en[2] + ft[2];
@@ -437,7 +526,7 @@ namespace ContactModels
     // (about the normal) springs with dashpots, k_roll = rollingStiffnessFactor*kn*a^2,
     // k_twist = twistingStiffnessFactor*kt*a^2, a = the smaller radius (a beam of the
     // sphere's cross-section: kn a^2/4 in bending, kt a^2/2 in torsion by default).
-    inline void bond_moments(double *hist, const double *en, const double *wi, const double *wj,
+    HOOKE_BOND_HOT inline void bond_moments(double *hist, const double *en, const double *wi, const double *wj,
                              const Coefficients & c, double a, bool update_springs,
                              ForceData & fi, ForceData & fj) const
     {
@@ -464,28 +553,28 @@ namespace ContactModels
     // A spring kept in the tangent plane (Cundall-Strack): s += rate dt, then the part
     // along the normal en removed. For the shear spring (rate: tangential velocity) and
     // the rolling spring (rate: rolling part of the relative angular velocity).
-    static inline void advance_in_plane(double *s, const double *rate, const double *en, double dt)
+    static HOOKE_BOND_HOT inline void advance_in_plane(double *s, const double *rate, const double *en, double dt)
     {
       s[0] += rate[0] * dt; s[1] += rate[1] * dt; s[2] += rate[2] * dt;
       const double sn = s[0] * en[0] + s[1] * en[1] + s[2] * en[2];
       s[0] -= sn * en[0]; s[1] -= sn * en[1]; s[2] -= sn * en[2];
     }
 
-    static inline double norm3(const double *s) { return sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]); }
+    static HOOKE_BOND_HOT inline double norm3(const double *s) { return sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]); }
 
-    static inline void elastic_tangential(double kt, const double *shear, double *ft)
+    static HOOKE_BOND_HOT inline void elastic_tangential(double kt, const double *shear, double *ft)
     {
       ft[0] = -kt * shear[0]; ft[1] = -kt * shear[1]; ft[2] = -kt * shear[2];
     }
 
-    static inline void add_dashpot(double gammat, const double *vt, double *ft)
+    static HOOKE_BOND_HOT inline void add_dashpot(double gammat, const double *vt, double *ft)
     {
       ft[0] -= gammat * vt[0]; ft[1] -= gammat * vt[1]; ft[2] -= gammat * vt[2];
     }
 
     // Sliding: the elastic tangential force (magnitude Ft_el) scaled back to `limit` and
     // the spring reset to match (Coulomb for unbonded pairs, eq. 5's slip for bonds).
-    static inline void slide_to(double limit, double Ft_el, double kt, bool update_springs, double *shear, double *ft)
+    static HOOKE_BOND_HOT inline void slide_to(double limit, double Ft_el, double kt, bool update_springs, double *shear, double *ft)
     {
       const double ratio = Ft_el > 0.0 ? limit / Ft_el : 0.0;
       ft[0] *= ratio; ft[1] *= ratio; ft[2] *= ratio;
@@ -493,26 +582,26 @@ namespace ContactModels
     }
 
     // ------------------------------------------------------------------ bookkeeping
-    inline void count_intact(int i, int j)
+    HOOKE_BOND_HOT inline void count_intact(int i, int j)
     {
       pass.intact[i] += 1.0;
       if (j < pass.nlocal) pass.intact[j] += 1.0;
     }
 
-    inline void record_break(double *hist, int state, int i, int j)
+    HOOKE_BOND_HOT inline void record_break(double *hist, int state, int i, int j)
     {
       hist[h_state] = state;
       count(fix_broken, i, j);
       count(state == BROKEN_TENSION ? fix_broken_tension : fix_broken_shear, i, j);
     }
 
-    inline void count(FixPropertyAtom *fix, int i, int j)
+    HOOKE_BOND_HOT inline void count(FixPropertyAtom *fix, int i, int j)
     {
       fix->vector_atom[i] += 1.0;
       if (j < pass.nlocal) fix->vector_atom[j] += 1.0;
     }
 
-    inline bool same_agglomerate(int i, int j) const
+    HOOKE_BOND_HOT inline bool same_agglomerate(int i, int j) const
     {
       if (!fix_agglomerate) return false;
       const double ai = fix_agglomerate->vector_atom[i];
@@ -631,6 +720,9 @@ namespace ContactModels
       double bond_gap, roll_factor, twist_factor, max_overlap;
       double weibull_m;          // Weibull modulus of the bond strengths, 0: none
       uint64_t strength_seed;
+      double creep_time, creep_exponent, creep_yield, creep_max_stretch, creep_min_length;   // creep, off at 0
+      bool adhesion;
+      double adhesion_age, adhesion_strength;
     } opt;
     // temperature factor: a number, or an equal-style variable evaluated every step
     double factor;
@@ -642,13 +734,17 @@ namespace ContactModels
       double **omega, *rmass, *mass, *intact;
       int nlocal;
       double dt;
+      double creep_tau, creep_decay;   // tau0 f^q and exp(-dt/tau) (creep on)
     } pass;                 // set in beginPass for the pair loop
     double damping_scale;   // sqrt(factor) with dampingFollowsTemperature, else 1
     // history offsets
     int h_state, h_shear, h_roll, h_twist, h_length;
-    int h_strength;         // bond strength factor, -1 without scatter
+    int h_strength;         // bond strength factor, -1 without scatter and adhesion
+    int h_length0;          // rest length at formation, -1 without creep
+    int h_age;              // how long an unbonded pair has touched, -1 without adhesion
     // per-atom properties
     FixPropertyAtom *fix_agglomerate, *fix_broken, *fix_intact, *fix_broken_tension, *fix_broken_shear;
+    FixPropertyAtom *fix_adhered;   // bonds formed by adhesion (bondAdhesion on)
     // stability limit
     double m_min, kn_max, kt_max, gamma_over_sqrt_kn, zeta_base, dt_crit_base;
   };

@@ -1,0 +1,73 @@
+"""Creep of bonds (bondCreepTime tau0 > 0, Bingham-Maxwell rest-length flow): a bonded pair
+under a constant force above the yield force F_y = bondCreepYield R_NB stretches at
+(F - F_y)/eta, eta = tau K_N; below F_y it does not move; the rest length is contact
+history (restart, MPI). Table 1 values: K_N 8e4 N/m, R_NB 1.6 N (tests/decks/pair_common.in)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from lmp import read_table, run_deck
+
+KN, RNB = 8.0e4, 1.6
+TAU, YIELD = 1.0e-3, 0.5          # s, fraction of R_NB (the deck's defaults)
+GN = 2.0e5                        # 1/s mass-scaled damping: the pair settles in ~20 us
+
+
+def creep_rate(t: dict[str, np.ndarray], after: float = 4.0e-4) -> float:
+    """Slope of the gap (m) against time (s) after the elastic transient."""
+    time = t["step"] * 1.0e-7
+    sel = time > after
+    return float(np.polyfit(time[sel], t["gap"][sel], 1)[0])
+
+
+@pytest.mark.parametrize("force", [1.2, 1.5])
+def test_creeps_at_the_excess_force_over_eta(liggghts: Path, tmp_path: Path, force: float) -> None:
+    run_deck("pair_creep.in", tmp_path, {"Fpull": force, "gn": GN})
+    t = read_table(tmp_path / "creep.txt")
+    eta = TAU * KN
+    assert creep_rate(t) == pytest.approx((force - YIELD * RNB) / eta, rel=0.01)
+    # the bond carries the pull all along (it neither breaks nor lets go)
+    late = t["step"] > 4000
+    assert np.allclose(t["fx"][late], force, rtol=0.01)
+
+
+def test_no_creep_below_the_yield_force(liggghts: Path, tmp_path: Path) -> None:
+    run_deck("pair_creep.in", tmp_path, {"Fpull": 0.6, "gn": GN})
+    t = read_table(tmp_path / "creep.txt")
+    late = t["step"] > 4000
+    assert np.ptp(t["gap"][late]) < 1e-3 * 0.6 / KN, "the elastic stretch F/K_N and nothing more"
+    assert t["gap"][-1] == pytest.approx(0.6 / KN, rel=1e-3)
+
+
+def test_creep_without_yield_is_a_maxwell_fluid(liggghts: Path, tmp_path: Path) -> None:
+    run_deck("pair_creep.in", tmp_path, {"Fpull": 1.0, "gn": GN, "pair_extra": "bondCreepTime 1e-3 bondCreepYield 0"})
+    assert creep_rate(read_table(tmp_path / "creep.txt")) == pytest.approx(1.0 / (TAU * KN), rel=0.01)
+
+
+def test_crept_rest_length_survives_a_restart_and_two_ranks(liggghts: Path, tmp_path: Path) -> None:
+    v = {"Fpull": 1.2, "gn": GN, "steps": 10000}
+    run_deck("pair_creep.in", tmp_path / "ref", v)
+    run_deck("pair_creep.in", tmp_path / "two", v, nprocs=2)
+    ref, two = read_table(tmp_path / "ref" / "creep.txt"), read_table(tmp_path / "two" / "creep.txt")
+    assert np.allclose(two["gap"], ref["gap"], rtol=0, atol=1e-15)
+    run_deck("pair_creep.in", tmp_path / "rs", {**v, "write": 5000})
+    run_deck("pair_creep_continue.in", tmp_path / "rs", {**v})
+    again = read_table(tmp_path / "rs" / "creep.txt")
+    k = np.flatnonzero(ref["step"] == again["step"][-1])[0]
+    assert again["gap"][-1] == pytest.approx(ref["gap"][k], rel=0, abs=1e-13)
+    # and it had crept: from 0.4 to 1 ms at (1.2 - 0.8) N / eta = 5e-3 m/s
+    k4 = np.flatnonzero(ref["step"] == 4000)[0]
+    assert ref["gap"][-1] - ref["gap"][k4] == pytest.approx(0.6e-3 * 0.4 / (TAU * KN), rel=0.02)
+
+
+def test_a_bond_crept_beyond_its_largest_stretch_breaks(liggghts: Path, tmp_path: Path) -> None:
+    # 1.5 N: 0.7 N over yield, 8.75e-3 m/s; the bond (1.1 mm) breaks at 1.1 x its length
+    run_deck("pair_creep.in", tmp_path, {"Fpull": 1.5, "gn": GN, "steps": 200000,
+                                         "pair_extra": "bondCreepTime 1e-3 bondCreepYield 0.5 bondCreepMaxStretch 0.1"})
+    t = read_table(tmp_path / "creep.txt")
+    broke = np.flatnonzero(t["fx"] == 0.0)
+    assert broke.size, "the crept bond broke"
+    assert t["gap"][broke[0] - 1] == pytest.approx(0.1 * 1.1e-3 + 1.5 / KN, rel=0.02)
