@@ -6,6 +6,7 @@
 #   make decks     re-render decks/ from templates/
 #   make validate  long validation runs -> docs/validation.md (not part of the suite)
 #   make bench     benchmarks -> docs/performance.md (not part of the suite)
+#   make calibrate the shipped parameter sets sets/reduced5, reduced7, paper (hours; resumable)
 SHELL := /bin/bash
 PY    := .venv/bin/python
 LMP   := build/bin/liggghts
@@ -13,7 +14,7 @@ PLUGIN_FILES := $(wildcard plugin/*.h plugin/*.cpp)
 BUILD_INPUTS := $(PLUGIN_FILES) $(wildcard patches/*.patch) build-config/Makefile.subparticle \
                 build-config/style_contact_model.whitelist scripts/build-liggghts.sh
 
-.PHONY: all liggghts venv test test-fast demo decks validate bench clean
+.PHONY: all liggghts venv test test-fast demo decks validate bench calibrate clean
 
 all: liggghts venv
 
@@ -43,6 +44,12 @@ validate: liggghts venv
 
 bench: liggghts venv
 	bash scripts/bench.sh
+
+# Each study resumes from results/calibrate/NAME/study.db; the set is written at the end.
+calibrate: liggghts venv
+	$(PY) -m spdem.scenes calibrate --set-out reduced5 --resolution 5 --trials 300 --jobs 1 --enqueue sets/calibration/reduced5_start.json
+	$(PY) -m spdem.scenes calibrate --set-out reduced7 --resolution 7 --trials 150 --jobs 1 --enqueue sets/calibration/reduced7_start.json
+	$(PY) -m spdem.scenes calibrate --set-out paper --resolution 10 --trials 24 --jobs 1 --enqueue sets/calibration/paper_start.json
 
 clean:
 	rm -rf build .venv results

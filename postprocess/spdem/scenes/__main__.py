@@ -144,7 +144,8 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
     out = Path(args.out or f"results/calibrate/{args.set_out}")
     enqueue = json.loads(Path(args.enqueue).read_text()) if args.enqueue else None
     s = calibrate(args.set_out, args.resolution, args.trials, out, jobs=args.jobs, seed=args.seed,
-                  bed=not args.no_bed, envelope=args.envelope, progress=not args.no_progress, enqueue=enqueue)
+                  bed=not args.no_bed, envelope=args.envelope, progress=not args.no_progress, enqueue=enqueue,
+                  enqueue_file=args.enqueue)
     print(f"set {s['set']}: best trial {s['best_trial']} of {s['trials']}, score {s['score']:.3g}; "
           f"table {out / 'trials.md'}, plot {out / 'trials.png'}")
     return 0

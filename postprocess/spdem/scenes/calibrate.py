@@ -336,7 +336,7 @@ def _pareto(x: np.ndarray, y: np.ndarray) -> np.ndarray:
 def calibrate(set_out: str, resolution: float, trials: int, out: Path, jobs: int = 1, seed: int = 1,
               bed: bool = True, envelope: float | None = None, sets_dir: Path = SETS_DIR,
               progress: bool = True, timeout: float | None = 3600,
-              enqueue: list[dict[str, float]] | None = None) -> dict[str, Any]:
+              enqueue: list[dict[str, float]] | None = None, enqueue_file: str | None = None) -> dict[str, Any]:
     """Both stages (module notes); returns the summary written to ``out/calibration.json``."""
     import optuna
 
@@ -429,13 +429,17 @@ def calibrate(set_out: str, resolution: float, trials: int, out: Path, jobs: int
     root = sets_dir.parent
     meta = {
         "name": set_out, "resolution": float(resolution), "fitted_to": fitted,
-        "made_by": f"python -m spdem.scenes calibrate --set-out {set_out} --resolution {resolution:g} --trials {trials}",
+        "made_by": f"python -m spdem.scenes calibrate --set-out {set_out} --resolution {resolution:g} --trials {trials}"
+                   + (f" --enqueue {enqueue_file}" if enqueue_file else ""),
         "note": ("Table 1 kept (K_N, R_NB, R_TB, mu); fitted: what the paper leaves open" if paper_scale
                  else "every micro-parameter re-fitted at this resolution (Table 1 rescaled as the start)"),
         "envelope": envelope, "best_trial": best.number, "score": round(best.value, 4),
     }
+    met = [t.name for t in TARGETS if abs(errors[t.name]) <= 1.0]
+    missed = [f"{t.name} ({_fmt(numbers.get(t.name))} against {t.paper:g})" for t in TARGETS if abs(errors[t.name]) > 1.0]
     comments = [f"Parameter set {set_out}: calibrated at {resolution:g} sub-particle radii per agglomerate radius.",
                 "Fitted to: " + ", ".join(fitted) + ".",
+                "Met: " + (", ".join(met) or "none") + "; missed: " + (", ".join(missed) or "none") + ".",
                 "Best trial's numbers: " + ", ".join(f"{k} {_fmt(numbers.get(k))}" for k in errors) + ".",
                 f"Study: {out} ({len(study.trials)} trials). Regenerate: make calibrate."]
     path = write_set(sets_dir / f"{set_out}.toml", meta, params,

@@ -120,6 +120,15 @@ COMMON: dict[str, Param] = {
     "strength_weibull": Param(0.0, "bond strength scatter: Weibull modulus m of the bonds' R_NB, R_TB factor (unit mean; "
                                    "bondStrengthWeibull); 0: every bond has R_NB, R_TB", nonneg=True),
     "strength_seed": Param(1, "seed of the bond strength draw (bondStrengthSeed)", "int", nonneg=True),
+    "creep_time": Param(0.0, "bond creep: Maxwell time tau0 at 30 C (s; bondCreepTime; 0: no creep; at least 100 contact "
+                             "times, docs/validation.md)", nonneg=True, unit="s"),
+    "creep_exponent": Param(1.0, "bond creep: tau = tau0 f^q with the temperature factor f (bondCreepExponent q)"),
+    "creep_yield": Param(0.5, "bond creep: only the force beyond this fraction of the bond's strength flows (bondCreepYield)", nonneg=True),
+    "creep_max_stretch": Param(0.2, "bond creep: a bond crept beyond (1 + this) of its formed length breaks (bondCreepMaxStretch)", positive=True),
+    "adhesion": Param(False, "sub-particles of an agglomerate that touch again (necking, closing cracks) bond at r_i + r_j "
+                             "(bondAdhesion)", "bool"),
+    "adhesion_age": Param(0.0, "adhesion: after touching this long (s; adhesionAge)", nonneg=True, unit="s"),
+    "adhesion_strength": Param(0.5, "adhesion: the new bond's strength, a fraction of R_NB and R_TB (adhesionStrength)", nonneg=True),
     "rolling_factor": Param(0.25, "bond rolling stiffness K_N a^2 x this", nonneg=True),
     "twisting_factor": Param(0.5, "bond twisting stiffness K_T a^2 x this", nonneg=True),
     "seed": Param(1, "random seed index (insertion positions, orientations)", "int", nonneg=True),
@@ -208,7 +217,7 @@ class Scene:
             factor=f, factor_source=fsrc, temperature=v["temperature"],
             restitution=v["restitution"], gamman=gamman, zeta=P.damping_ratio(v["restitution"]),
             rolling_factor=v["rolling_factor"], twisting_factor=v["twisting_factor"], shear_yield=v["shear_yield"],
-            strength_weibull=v["strength_weibull"], strength_seed=v["strength_seed"],
+            strength_weibull=v["strength_weibull"], strength_seed=v["strength_seed"], pair_laws=pair_laws(v),
             seeds=seeds(v["seed"]), skin=0.2 * mat.r_sub, wall_factor=1.0,
             extra=dict(gravity=False, walls=False), effects_all=v["effects_all"], processors="",
             dt_crit=P.dt_limit(mat, f, P.damping_ratio(v["restitution"])),
@@ -229,6 +238,12 @@ class Scene:
         ctx.setdefault("restart_every", 0)
         if 0.0 < v["strength_weibull"] < 0.5:
             raise SceneError("strength_weibull", f"must be 0 (no scatter) or >= 0.5, got {v['strength_weibull']:g}")
+        if v["creep_time"] > 0 and "bonds" in ctx["effects"]:
+            ctx["effects"]["bonds"] += (f"; creep: the force beyond {g(v['creep_yield'])} of the strength relaxes with tau "
+                                        f"{g(v['creep_time'])} s x f^{g(v['creep_exponent'])} (bondCreepTime)")
+        if v["adhesion"] and "bonds" in ctx["effects"]:
+            ctx["effects"]["bonds"] += (f"; adhesion: touching sub-particles of an agglomerate bond again after "
+                                        f"{g(v['adhesion_age'])} s at {g(v['adhesion_strength'])} of the strength (bondAdhesion)")
         if v["strength_weibull"] > 0 and "bonds" in ctx["effects"]:
             ctx["effects"]["bonds"] += (f"; strengths scattered: R_NB, R_TB times a Weibull factor (modulus {g(v['strength_weibull'])}, "
                                         f"unit mean, seed {v['strength_seed']}) drawn per bond")
@@ -259,6 +274,19 @@ class Scene:
 
 def _steps(t: float, dt: float) -> int:
     return max(1, int(math.ceil(t / dt - 1e-9)))
+
+
+def pair_laws(v: dict[str, Any]) -> str:
+    """The optional laws' pair_style keywords (empty when all are off: the deck is unchanged)."""
+    words = []
+    if v["strength_weibull"] > 0:
+        words.append(f"bondStrengthWeibull {g(v['strength_weibull'])} bondStrengthSeed {v['strength_seed']}")
+    if v["creep_time"] > 0:
+        words.append(f"bondCreepTime {g(v['creep_time'])} bondCreepExponent {g(v['creep_exponent'])} "
+                     f"bondCreepYield {g(v['creep_yield'])} bondCreepMaxStretch {g(v['creep_max_stretch'])}")
+    if v["adhesion"]:
+        words.append(f"bondAdhesion on adhesionAge {g(v['adhesion_age'])} adhesionStrength {g(v['adhesion_strength'])}")
+    return "".join(" " + w for w in words)
 
 
 def scene_material(v: dict[str, Any]) -> P.Material:
