@@ -33,12 +33,10 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "tests"))
-from lmp import read_table  # noqa: E402
+from spdem.scenes.decks import LIGGGHTS, read_table  # noqa: E402
 
 CACHE = Path(os.environ.get("SPDEM_CACHE", Path.home() / ".cache" / "subparticle-dem"))
 LAMMPS_VENV = CACHE / "lammps-venv"
-LIGGGHTS = ROOT / "build" / "bin" / "liggghts"
 DECK_LIG = ROOT / "benchmarks" / "decks" / "lattice_tensile.liggghts"
 DECK_LMP = ROOT / "benchmarks" / "bpm" / "in.lattice_tensile.lammps"
 AREA0 = np.pi * 0.0055**2

@@ -17,13 +17,11 @@ import argparse
 import re
 import statistics
 import subprocess
-import sys
 import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "tests"))
-from lmp import run_deck  # noqa: E402
+from spdem.scenes.decks import LIGGGHTS, run_deck  # noqa: E402
 
 DECKS = ROOT / "benchmarks" / "decks"
 SHAPES = {5000: (10, 10, 50), 20000: (20, 20, 50), 1000: (10, 10, 10)}
@@ -45,7 +43,7 @@ def wall_per_atom_step(model: str, n: int, steps: int, repeat: int, work: Path) 
     return times
 
 
-def instructions(model: str, n: int, steps: int, work: Path, binary: Path = ROOT / "build/bin/liggghts",
+def instructions(model: str, n: int, steps: int, work: Path, binary: Path = LIGGGHTS,
                  extra: str = "") -> int:
     nx, ny, nz = SHAPES[n]
     d = work / f"cg-{model}-{n}-{steps}"

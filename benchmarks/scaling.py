@@ -22,15 +22,14 @@ import os
 import re
 import statistics
 import subprocess
-import sys
 import tempfile
 from pathlib import Path
 
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "tests"))
-from lmp import LIGGGHTS, mpi_prefix  # noqa: E402
+from spdem.scenes.decks import LIGGGHTS  # noqa: E402
+from spdem.scenes.runner import mpi_prefix  # noqa: E402
 
 DECKS = ROOT / "benchmarks" / "decks"
 SHAPES = {1000: (10, 10, 10), 2000: (10, 10, 20), 5000: (10, 10, 50), 20000: (20, 20, 50), 68000: (34, 40, 50)}

@@ -1,74 +1,21 @@
-"""Run LIGGGHTS decks from the tests and read what they print.
+"""The tests' view of spdem.scenes.decks: decks are looked up in tests/decks by default.
 
-`run_deck` copies a deck folder into a scratch directory, writes a wrapper deck that
-sets the requested variables (index variables: the first definition wins, so the
-wrapper's values override the deck's defaults) and includes the deck, runs it with
-1 or N MPI ranks, and returns the run's log text. `read_table` reads the whitespace
-tables that the decks write with `fix print ... title "col col ..."`.
+The binary is the runner's (``SPDEM_LIGGGHTS`` or build/bin/liggghts of the checkout).
 """
 from __future__ import annotations
 
-import os
-import re
-import shutil
 from pathlib import Path
 from typing import Mapping
 
-import numpy as np
-from spdem.scenes.analysis import read_table as _read_table  # one table reader
-from spdem.scenes.runner import mpi_prefix, run_process  # one definition of the MPI command line
+from spdem.scenes.decks import LIGGGHTS, RunFailed, final_counts, read_table  # noqa: F401
+from spdem.scenes.decks import run_deck as _run_deck
 
-ROOT = Path(__file__).resolve().parents[1]
-LIGGGHTS = ROOT / "build" / "bin" / "liggghts"
 DECKS = Path(__file__).resolve().parent / "decks"
-
-
-class RunFailed(AssertionError):
-    """A LIGGGHTS run ended with a non-zero exit code."""
-
-    def __init__(self, cmd: list[str], rc: int, out: str) -> None:
-        self.output = out
-        tail = "\n".join(out.splitlines()[-25:])
-        super().__init__(f"{' '.join(cmd)} exited {rc}:\n{tail}")
-
-
-def quote(value: object) -> str:
-    text = str(value)
-    return f'"{text}"' if (" " in text or text == "") else text
 
 
 def run_deck(deck: str | Path, workdir: Path, variables: Mapping[str, object] | None = None,
              nprocs: int = 1, timeout: float = 600, source_dir: Path = DECKS,
              check: bool = True, preamble: str = "") -> str:
-    """Run `deck` (a file name in `source_dir`) in `workdir`; return stdout+stderr.
-
-    `preamble` is input text placed before the variables (e.g. extra variables)."""
-    workdir.mkdir(parents=True, exist_ok=True)
-    for f in Path(source_dir).iterdir():
-        if f.is_file():
-            shutil.copy(f, workdir / f.name)
-    lines = [preamble] if preamble else []
-    lines += [f"variable {k} index {quote(v)}" for k, v in (variables or {}).items()]
-    lines.append(f"include {Path(deck).name}")
-    (workdir / "wrapper.in").write_text("\n".join(lines) + "\n")
-    cmd = [*mpi_prefix(nprocs), str(LIGGGHTS), "-in", "wrapper.in"]
-    env = dict(os.environ, OMPI_MCA_rmaps_base_oversubscribe="1")
-    with open(workdir / "run.out", "w") as fh:   # the runner's process group: a timeout ends every rank
-        rc = run_process(cmd, workdir, fh, timeout=timeout, env=env)
-    out = (workdir / "run.out").read_text(errors="replace")
-    if check and rc != 0:
-        raise RunFailed(cmd, rc, out)
-    return out
-
-
-def read_table(path: Path) -> dict[str, np.ndarray]:
-    """Columns of a `fix print` table whose first line holds the column names, every row as
-    written (the package's reader, without its time-series clean-up)."""
-    return _read_table(path, series=False)
-
-
-def final_counts(out: str) -> tuple[int, ...]:
-    """Bond counts of the deck's last `print "FINAL broken intact tension shear"` line."""
-    m = re.findall(r"^FINAL (\S+) (\S+) (\S+) (\S+)", out, re.M)
-    assert m, "the deck printed no FINAL line"
-    return tuple(int(float(v)) for v in m[-1])
+    """spdem.scenes.decks.run_deck with tests/decks as the default deck folder."""
+    return _run_deck(deck, workdir, variables, nprocs=nprocs, timeout=timeout, source_dir=source_dir,
+                     check=check, preamble=preamble)
