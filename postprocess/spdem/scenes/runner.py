@@ -22,7 +22,6 @@ import itertools
 import json
 import os
 import re
-import shutil
 import signal
 import subprocess
 import sys
@@ -343,10 +342,3 @@ def summary(results: list[RunResult]) -> str:
     lines.append(f"  {len(results)} runs, {nfail} failed")
     return "\n".join(lines)
 
-
-def copy_output(src: Path, dst: Path, names: Iterable[str]) -> None:
-    dst.mkdir(parents=True, exist_ok=True)
-    for pattern in names:
-        for f in Path(src).glob(pattern):
-            if f.is_file():
-                shutil.copy2(f, dst / f.name)

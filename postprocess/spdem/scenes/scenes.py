@@ -26,7 +26,7 @@ import os
 from collections import OrderedDict
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
@@ -266,10 +266,6 @@ class Scene:
 
     def context(self, v: dict[str, Any], rundir: Path | None) -> dict[str, Any]:  # pragma: no cover
         raise NotImplementedError
-
-    def inputs(self, ctx: dict[str, Any]) -> dict[str, Callable[[Path], None] | Path]:
-        """Files the deck reads: name in the run directory -> source path or writer."""
-        return ctx.get("inputs", {})
 
 
 def _steps(t: float, dt: float) -> int:
