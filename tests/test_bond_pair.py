@@ -52,16 +52,23 @@ def test_temperature_factor_from_equal_style_variable(liggghts: Path, tmp_path: 
     assert t["fx"].max() == pytest.approx(0.05 * RNB, rel=0.02)
 
 
+# sheared under F_N = 2 N with mu 0.5: the friction term mu F_N (1 N) is 38 % of the
+# limit mu F_N + R_TB = 2.6 N, so a term of half its size (2.1 N) is 19 % off, far outside
+# the 2 % tolerance (with the paper's mu 0.04 and 1 N it would be 2.4 % of the limit)
+SHEAR_MU, SHEAR_OVERLAP = 0.5, 2.5e-5
+
+
 def test_shear_breaks_at_mu_fn_plus_rtb_then_slides(liggghts: Path, tmp_path: Path) -> None:
-    run_deck("pair_shear.in", tmp_path)
+    run_deck("pair_shear.in", tmp_path, {"mu": SHEAR_MU, "d0": 2 * R - SHEAR_OVERLAP, "steps": 120000})
     t = read_table(tmp_path / "shear.txt")
-    fn = -t["fn"]          # compressive normal force on the frozen sphere (1 N)
-    assert fn[0] == pytest.approx(KN * 1.25e-5, rel=1e-6)
+    fn = -t["fn"]          # compressive normal force on the frozen sphere (2 N)
+    assert fn[0] == pytest.approx(KN * SHEAR_OVERLAP, rel=1e-6)
     i = int(np.argmax(np.abs(t["ft"])))
-    assert abs(t["ft"][i]) == pytest.approx(MU * fn[i] + RTB, rel=0.02)
+    assert SHEAR_MU * fn[i] > 0.35 * (SHEAR_MU * fn[i] + RTB), "the friction term must be large enough to be seen"
+    assert abs(t["ft"][i]) == pytest.approx(SHEAR_MU * fn[i] + RTB, rel=0.02)
     assert t["shear"][-1] == 2 and t["tension"][-1] == 0
     # after the break: Coulomb sliding at mu F_N
-    assert np.allclose(np.abs(t["ft"][-20:]), MU * fn[-20:], rtol=1e-3)
+    assert np.allclose(np.abs(t["ft"][-20:]), SHEAR_MU * fn[-20:], rtol=1e-3)
 
 
 def test_shear_yield_slips_back_to_mu_fn_and_keeps_the_bond(liggghts: Path, tmp_path: Path) -> None:
