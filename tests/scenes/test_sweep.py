@@ -45,22 +45,59 @@ def test_a_failed_run_is_reported_and_the_others_finish(liggghts, tmp_path):
     assert "1 failed" in summary(res)
 
 
-def test_interrupted_run_resumes_from_its_restart_file(liggghts, tmp_path):
-    values = {"n_agg": 6, "cyl_radius": 0.012, "cyl_height": 0.06, "check_time": 0.002, "max_time": 0.3,
-              "restart_time": 0.002}
-    d = render("bed_generation", values, tmp_path / "bed").parent
-    first = run_dir(d, timeout=12)
-    if first.ok:
-        pytest.skip("the machine finished the small bed within the timeout; nothing to resume")
-    assert first.rc == -9 and restart_file(d) is not None, "killed after at least one restart file"
-    second = run_dir(d)
+# run by the deck through LIGGGHTS' shell command: kill -9 the liggghts process that runs it
+KILL_SCRIPT = """p=$PPID
+while [ "$p" -gt 1 ]; do
+  if [ "$(cat /proc/$p/comm)" = liggghts ]; then kill -9 "$p"; exit 0; fi
+  p=$(awk '{print $4}' /proc/$p/stat)
+done
+exit 1
+"""
+
+
+def kill_at_first_loop(deck: Path) -> None:
+    """Make the deck kill itself (SIGKILL, as a node failure) when it first reaches its first
+    check loop, on the first run only: the fall before it has written both restart files."""
+    lines = deck.read_text().splitlines()
+    i = next(k for k, ln in enumerate(lines) if ln.startswith("label") and ln.split()[1].endswith("_loop"))
+    lines.insert(i + 1, 'if "${resume} == 0" then "shell sh kill_liggghts.sh"')
+    deck.write_text("\n".join(lines) + "\n")
+    (deck.parent / "kill_liggghts.sh").write_text(KILL_SCRIPT)
+
+
+BED6 = {"n_agg": 6, "cyl_radius": 0.012, "cyl_height": 0.06, "check_time": 0.002, "max_time": 0.3,
+        "restart_time": 0.002}
+# the resumed run starts from the last restart file, at a step where the uninterrupted run had
+# its neighbour lists built at other steps: the paths part at round-off and the bed settles a
+# little differently (measured: 0.5195 resumed against 0.5190, at rest one check later, same
+# bonds), as between 1 and 2 ranks: the tolerance is ten times that
+RESUME_POROSITY_TOL = 0.005
+
+
+@pytest.mark.slow
+def test_killed_sweep_point_resumes_to_the_same_state(liggghts, tmp_path):
+    ref = render("bed_generation", BED6, tmp_path / "ref").parent
+    assert run_dir(ref).ok
+    point = render_sweep("bed_generation", BED6, {"seed": [1]}, tmp_path / "sweep")
+    kill_at_first_loop(point[0] / "in.bed_generation")
+    first = run_many(point, progress=False)[0]
+    assert first.rc == -9 and not first.ok, first.message          # killed, deterministically
+    assert restart_file(point[0]) is not None and (point[0] / "failed.json").is_file()
+    again = render_sweep("bed_generation", BED6, {"seed": [1]}, tmp_path / "sweep")
+    assert again == point and "kill_liggghts" in (point[0] / "in.bed_generation").read_text(), \
+        "the interrupted point is kept as it is, to resume"
+    second = run_many(again, progress=False)[0]
     assert second.ok and second.resumed, second.message
-    out = (d / "run.out").read_text()
-    assert "SETTLED" in out and (d / "bed.restart").is_file()
-    done = json.loads((d / "done.json").read_text())
+    done = json.loads((point[0] / "done.json").read_text())
     assert done["resumed"] and "-var resume 1" in done["command"]
-    log = (d / "log.liggghts").read_text()
-    assert "read_restart    ${restart_file}" in log or "read_restart restart." in log
+    log = (point[0] / "log.liggghts").read_text()
+    assert "read_restart" in log
+    words = lambda d: dict(zip(*[iter(next(ln for ln in (d / "run.out").read_text().splitlines()
+                                            if ln.startswith("BED ")).split()[1:])] * 2))
+    a, b = words(ref), words(point[0])
+    assert "SETTLED at rest" in (point[0] / "run.out").read_text()
+    assert b["atoms"] == a["atoms"] and b["intact"] == a["intact"]
+    assert float(b["porosity"]) == pytest.approx(float(a["porosity"]), abs=RESUME_POROSITY_TOL)
 
 
 def test_cli_sweep_dry_run_makes_the_grid(tmp_path):
