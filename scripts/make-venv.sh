@@ -10,7 +10,7 @@ command -v "$py" >/dev/null || "$here/scripts/ensure-debian-packages.sh" python3
 if ! "$py" -c "import venv, ensurepip" 2>/dev/null; then
   "$here/scripts/ensure-debian-packages.sh" python3-venv
 fi
-# Mesa's EGL/OSMesa libraries for headless rendering (pyvista/vtk)
+# Mesa's EGL/OSMesa libraries for headless pictures (pyvista/vtk)
 "$here/scripts/ensure-debian-packages.sh" libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri libxrender1
 [ -x .venv/bin/python ] || "$py" -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip

@@ -7,7 +7,7 @@ Readers: :func:`read_dump`, :func:`iter_dump`, :func:`read_dumps` (text dumps) a
 :func:`yield_stress`, :func:`max_stress`, :func:`elongation_at_failure`,
 :func:`plateau_stress`, :func:`mean_coordination`, :func:`total_bonds`,
 :func:`porosity_vs_load`. Output: :func:`write_vtu_series`, :func:`write_pvd`
-(ParaView), :func:`render_frame`, :func:`render_agglomerate_series` (pyvista, loaded on
+(ParaView), :func:`draw_frame`, :func:`draw_agglomerate_series` (pyvista, loaded on
 first use), plots in :mod:`spdem.plots`, and :func:`build_report`.
 """
 
@@ -38,7 +38,7 @@ from .quantities import (
     total_bonds,
     yield_stress,
 )
-from .render_style import RenderStyle, fit_style
+from .picture_style import PictureStyle, fit_style
 from .targets import PAPER, PaperTargets
 from .thermo import ThermoRun, concat_runs, read_thermo
 
@@ -46,12 +46,12 @@ __version__ = "0.1.0"
 
 # Heavy modules (pyvista, matplotlib, meshio) load on first use of these names.
 _LAZY: dict[str, str] = {
-    "render_frame": "render",
-    "render_series": "render",
-    "render_panels": "render",
-    "render_agglomerate_series": "render",
-    "pick_central_agglomerate": "render",
-    "offscreen_available": "render",
+    "draw_frame": "pictures",
+    "draw_series": "pictures",
+    "draw_panels": "pictures",
+    "draw_agglomerate_series": "pictures",
+    "pick_central_agglomerate": "pictures",
+    "offscreen_available": "pictures",
     "write_vtu": "vtu",
     "write_vtu_series": "vtu",
     "write_pvd": "vtu",
@@ -76,7 +76,7 @@ __all__ = [
     "PaperTargets",
     "PorosityCase",
     "PorosityRow",
-    "RenderStyle",
+    "PictureStyle",
     "SpdemInputError",
     "SteadyState",
     "ThermoRun",

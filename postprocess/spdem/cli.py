@@ -7,7 +7,7 @@ Subcommands (each has ``--help``)::
     spdem stress-strain LOG --mode tensile|compression --force-col C --length-col C
                         --area0 A [--length0 L] --out FILE.csv|FILE.png ...
     spdem porosity LOG --height-col C --n-agg N --r-agg R --r-cyl R [--out FILE.csv|FILE.png ...]
-    spdem render DUMP... --color-by COL --out PNG [--frame K | --all | --agglomerate ID|central]
+    spdem picture DUMP... --color-by COL --out PNG [--frame K | --all | --agglomerate ID|central]
     spdem report RESULTS --out DIR
 
 Bad input (missing or empty file, no frames, an absent column, ...) prints one line
@@ -167,12 +167,12 @@ def _cmd_porosity(args: argparse.Namespace, out: TextIO) -> int:
     return 0
 
 
-# ----------------------------------------------------------------------------- render
-def _cmd_render(args: argparse.Namespace, out: TextIO) -> int:
-    from .render_style import RenderStyle
+# ----------------------------------------------------------------------------- picture
+def _cmd_picture(args: argparse.Namespace, out: TextIO) -> int:
+    from .picture_style import PictureStyle
 
     frames = read_dumps(args.dumps)
-    style = RenderStyle(
+    style = PictureStyle(
         color_by=args.color_by,
         categorical={"auto": None, "yes": True, "no": False}[args.categorical],
         cmap=args.cmap,
@@ -180,27 +180,27 @@ def _cmd_render(args: argparse.Namespace, out: TextIO) -> int:
         window_size=tuple(args.size),  # type: ignore[arg-type]
         view=args.view,
     )
-    for f in frames:  # name the file and column before any rendering starts
+    for f in frames:  # name the file and column before any picture is drawn
         f.column(args.color_by)
     if args.frame is not None and not -len(frames) <= args.frame < len(frames):
         raise SpdemInputError(f"frame {args.frame} out of range ({len(frames)} frame(s))", args.dumps[0])
     if args.agglomerate is not None:
-        from .render import pick_central_agglomerate, render_agglomerate_series
+        from .pictures import pick_central_agglomerate, draw_agglomerate_series
 
         chosen = frames if args.frame is None else [frames[args.frame]]
         agg = pick_central_agglomerate(chosen[-1]) if args.agglomerate == "central" else int(args.agglomerate)
-        path = render_agglomerate_series(chosen, agg, args.out, [f"step {f.timestep}" for f in chosen], style)
+        path = draw_agglomerate_series(chosen, agg, args.out, [f"step {f.timestep}" for f in chosen], style)
         out.write(f"wrote {path} (agglomerate {agg}, {len(chosen)} frame(s))\n")
     elif args.all:
-        from .render import render_series
+        from .pictures import draw_series
 
-        paths = render_series(frames, args.out, style, progress=not args.quiet)
+        paths = draw_series(frames, args.out, style, progress=not args.quiet)
         out.write(f"wrote {len(paths)} pictures to {args.out}\n")
     else:
-        from .render import render_frame
+        from .pictures import draw_frame
 
         frame = frames[-1 if args.frame is None else args.frame]
-        path = render_frame(frame, args.out, style)
+        path = draw_frame(frame, args.out, style)
         out.write(f"wrote {path} ({frame.natoms} particles, step {frame.timestep})\n")
     return 0
 
@@ -296,7 +296,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--no-reference", action="store_true", help="do not draw the paper's initial porosity")
     s.set_defaults(func=_cmd_porosity)
 
-    s = sub.add_parser("render", help="picture of a dump frame (spheres of true radius)",
+    s = sub.add_parser("picture", help="picture of a dump frame (spheres of true radius)",
                        description="Render the last frame (or --frame K, or --all frames, or one agglomerate "
                                    "across frames) headless to PNG.")
     s.add_argument("dumps", nargs="+", metavar="DUMP", help="dump file(s), frames sorted by timestep")
@@ -305,7 +305,7 @@ def build_parser() -> argparse.ArgumentParser:
     g = s.add_mutually_exclusive_group()
     g.add_argument("--all", action="store_true", help="one picture per frame into the folder --out")
     g.add_argument("--agglomerate", metavar="ID", default=None,
-                   help="render this agglomerate (or 'central') from every frame side by side")
+                   help="draw this agglomerate (or 'central') from every frame side by side")
     s.add_argument("--frame", type=_frame_index, default=None, metavar="K", help="frame index (default: last)")
     s.add_argument("--size", type=int, nargs=2, default=(800, 1000), metavar=("W", "H"), help="picture size")
     s.add_argument("--view", choices=("front", "side", "top", "iso"), default="front")
@@ -314,7 +314,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--categorical", choices=("auto", "yes", "no"), default="auto",
                    help="categorical palette (auto: for agglomerate id, type, mol)")
     s.add_argument("--quiet", action="store_true", help="no progress bar")
-    s.set_defaults(func=_cmd_render)
+    s.set_defaults(func=_cmd_picture)
 
     s = sub.add_parser("report", help="Markdown report of a results folder against the paper",
                        description="Read RESULTS/tensile, RESULTS/compression and RESULTS/bed/<T>C/<load>kPa "
@@ -335,7 +335,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--dt", type=float, default=PAPER.time_step)
     s.add_argument("--window", type=float, default=None, help="steady-state window in s (default 10 %% of run)")
     s.add_argument("--tol", type=float, default=1e-3, help="steady-state tolerance in porosity")
-    s.add_argument("--no-pictures", action="store_true", help="skip rendering")
+    s.add_argument("--no-pictures", action="store_true", help="no pictures (plots and tables only)")
     s.set_defaults(func=_cmd_report)
     return p
 

@@ -195,12 +195,12 @@ def _nearest(frames: list[tuple[float, Frame]], targets: Sequence[float]) -> lis
 
 
 def _pictures(contents: FolderContents, out: Path) -> list[tuple[str, Path]]:
-    from .render import (
+    from .pictures import (
         pick_central_agglomerate,
-        render_agglomerate_series,
-        render_panels,
+        draw_agglomerate_series,
+        draw_panels,
     )
-    from .render_style import RenderStyle
+    from .picture_style import PictureStyle
 
     pics: list[tuple[str, Path]] = []
     pic_dir = out / "pictures"
@@ -215,9 +215,9 @@ def _pictures(contents: FolderContents, out: Path) -> list[tuple[str, Path]]:
         lying = max(extent[0], extent[1]) > extent[2]  # long axis horizontal: stack the panels
         size = (900, 300) if lying else (420, 620)
         view = "side" if extent[1] > extent[0] else "front"  # look across the long axis
-        style = RenderStyle(color_by=BROKEN_BONDS_COLUMN, window_size=size, cmap="plasma", view=view)
+        style = PictureStyle(color_by=BROKEN_BONDS_COLUMN, window_size=size, cmap="plasma", view=view)
         labels = [f"strain {s * 100:.1f} %" for s, _ in chosen]
-        path = render_panels([f for _, f in chosen], pic_dir / f"{name}_broken_bonds.png", labels, style,
+        path = draw_panels([f for _, f in chosen], pic_dir / f"{name}_broken_bonds.png", labels, style,
                              layout="column" if lying else "row")
         pics.append((f"{name.capitalize()} test coloured by broken bonds per particle ({fig})", path))
     for temp in sorted({t for t, _ in contents.bed_final_frames}):
@@ -226,11 +226,11 @@ def _pictures(contents: FolderContents, out: Path) -> list[tuple[str, Path]]:
         labels = [f"{load:g} kPa" for _, load in keys]
         if not all(f.has("f_agglomerateID") for f in beds):
             continue
-        style = RenderStyle(color_by="f_agglomerateID", window_size=(360, 640))
-        path = render_panels(beds, pic_dir / f"bed_{temp:g}C.png", labels, style)
+        style = PictureStyle(color_by="f_agglomerateID", window_size=(360, 640))
+        path = draw_panels(beds, pic_dir / f"bed_{temp:g}C.png", labels, style)
         pics.append((f"Final beds at {temp:g} C coloured by agglomerate (Figure 9)", path))
         agg = pick_central_agglomerate(beds[0])
-        path = render_agglomerate_series(beds, agg, pic_dir / f"agglomerate_{agg}_{temp:g}C.png", labels)
+        path = draw_agglomerate_series(beds, agg, pic_dir / f"agglomerate_{agg}_{temp:g}C.png", labels)
         pics.append((f"Agglomerate {agg} (near the bed centre) at {temp:g} C (Figure 10)", path))
     return pics
 

@@ -19,7 +19,7 @@ from textdata import (
     write_results_folder,
 )
 
-SUBCOMMANDS = ("dump-info", "to-vtu", "stress-strain", "porosity", "render", "report")
+SUBCOMMANDS = ("dump-info", "to-vtu", "stress-strain", "porosity", "picture", "report")
 
 
 def _dump(tmp_path: Path, frames: int = 3) -> Path:
@@ -124,26 +124,26 @@ def test_porosity_missing_height_column(tmp_path: Path, capsys: pytest.CaptureFi
     assert str(log) in line and "'v_bedHeight'" in line
 
 
-def test_render_missing_column_before_rendering(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_picture_missing_column_before_rendering(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     path = _dump(tmp_path)
-    assert main(["render", str(path), "--color-by", "f_nosuch", "--out", str(tmp_path / "x.png")]) == 2
+    assert main(["picture", str(path), "--color-by", "f_nosuch", "--out", str(tmp_path / "x.png")]) == 2
     line = _error_line(capsys)
     assert str(path) in line and "'f_nosuch'" in line
 
 
-def test_render_frame_out_of_range(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_draw_frame_out_of_range(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     path = _dump(tmp_path)
-    code = main(["render", str(path), "--color-by", "f_agglomerateID", "--frame", "7",
+    code = main(["picture", str(path), "--color-by", "f_agglomerateID", "--frame", "7",
                  "--out", str(tmp_path / "x.png")])
     assert code == 2 and "frame 7 out of range (3 frame(s))" in _error_line(capsys)
 
 
 @pytest.mark.render
-def test_render_png(tmp_path: Path, capsys: pytest.CaptureFixture[str], offscreen: None) -> None:
+def test_picture_png(tmp_path: Path, capsys: pytest.CaptureFixture[str], offscreen: None) -> None:
     from PIL import Image
 
     out = tmp_path / "r.png"
-    code = main(["render", str(_dump(tmp_path)), "--color-by", "f_brokenBonds", "--size", "200", "160",
+    code = main(["picture", str(_dump(tmp_path)), "--color-by", "f_brokenBonds", "--size", "200", "160",
                  "--out", str(out)])
     assert code == 0
     img = np.asarray(Image.open(out).convert("RGB"))

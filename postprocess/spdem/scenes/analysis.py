@@ -9,7 +9,7 @@ into ``out``:
 - ``plots/``: stress-strain (tensile, compression), broken bonds, porosity against
   time per temperature, final porosity against load (spdem.plots);
 - ``pictures/``: the bed coloured by agglomerate, one agglomerate across loads, the
-  specimens coloured by broken bonds (spdem.render; skipped with a note if no
+  specimens coloured by broken bonds (spdem.pictures; skipped with a note if no
   off-screen OpenGL is available);
 - ``report/report.md``: spdem's report (spdem.report.build_report) of the same data.
 
@@ -172,14 +172,14 @@ def _fmt(x: Any, unit: str = "", digits: int = 3) -> str:
 def _pictures(specimens: Path, work: Path, out: Path, cases: list[dict], notes: list[str]) -> list[tuple[str, Path]]:
     pics: list[tuple[str, Path]] = []
     try:
-        from spdem.render import offscreen_available
+        from spdem.pictures import offscreen_available
         ok, why = offscreen_available()
         if not ok:
             notes.append(f"pictures skipped: no off-screen rendering ({why})")
             return pics
         from spdem.dump import read_dump
-        from spdem.render import pick_central_agglomerate, render_agglomerate_series, render_frame, render_panels
-        from spdem.render_style import RenderStyle, fit_style
+        from spdem.pictures import pick_central_agglomerate, draw_agglomerate_series, draw_frame, draw_panels
+        from spdem.picture_style import PictureStyle, fit_style
     except Exception as exc:  # noqa: BLE001
         notes.append(f"pictures skipped: {type(exc).__name__}: {exc}")
         return pics
@@ -194,8 +194,8 @@ def _pictures(specimens: Path, work: Path, out: Path, cases: list[dict], notes: 
         frames = [read_dump(f)[-1] for f in files]
         labels = [f.name.split("_e")[-1] for f in files]
         try:
-            style = fit_style(frames, RenderStyle(color_by="f_brokenBonds", view="front"))
-            p = render_panels(frames, pdir / f"{scene}_frames.png", labels=[f"strain {x}" for x in labels], style=style)
+            style = fit_style(frames, PictureStyle(color_by="f_brokenBonds", view="front"))
+            p = draw_panels(frames, pdir / f"{scene}_frames.png", labels=[f"strain {x}" for x in labels], style=style)
             pics.append((cap.format(s=", ".join(labels)), p))
         except Exception as exc:  # noqa: BLE001
             notes.append(f"{scene} pictures failed: {type(exc).__name__}: {exc}")
@@ -206,17 +206,17 @@ def _pictures(specimens: Path, work: Path, out: Path, cases: list[dict], notes: 
         if bed_dump.is_file():
             fr = read_dump(bed_dump)[-1]
             pics.append(("Settled bed, coloured by agglomerate (Figure 1, right)",
-                         render_frame(fr, pdir / "bed_settled.png", RenderStyle(color_by="f_agglomerateID"))))
+                         draw_frame(fr, pdir / "bed_settled.png", PictureStyle(color_by="f_agglomerateID"))))
         for temp in sorted({c["temperature"] for c, _ in finals}):
             sel = sorted([(c, d) for c, d in finals if c["temperature"] == temp], key=lambda x: x[0]["load"])
             frames = ([read_dump(bed_dump)[-1]] if bed_dump.is_file() else []) + [read_dump(Path(d) / "final.dump")[-1] for _, d in sel]
             labels = (["settled"] if bed_dump.is_file() else []) + [f"{c['load']:g} kPa" for c, _ in sel]
-            style = fit_style(frames, RenderStyle(color_by="f_agglomerateID"))
+            style = fit_style(frames, PictureStyle(color_by="f_agglomerateID"))
             pics.append((f"Final beds at {temp:g} C: {', '.join(labels)} (Figure 9)",
-                         render_panels(frames, pdir / f"bed_final_{temp:g}C.png", labels=labels, style=style)))
+                         draw_panels(frames, pdir / f"bed_final_{temp:g}C.png", labels=labels, style=style)))
             aid = pick_central_agglomerate(frames[0])
             pics.append((f"One agglomerate near the middle of the bed at {temp:g} C across loads (Figure 10)",
-                         render_agglomerate_series(frames, aid, pdir / f"agglomerate_{temp:g}C.png", labels=labels)))
+                         draw_agglomerate_series(frames, aid, pdir / f"agglomerate_{temp:g}C.png", labels=labels)))
     except Exception as exc:  # noqa: BLE001
         notes.append(f"bed pictures failed: {type(exc).__name__}: {exc}")
     return pics

@@ -4,7 +4,7 @@ Generates a synthetic 100,000-atom, 10-frame ``dump custom`` file (12 columns, a
 hooke/bond run dumps) and the paper's 68,000-particle bed (136 agglomerates x 500
 sub-particles), then times reading and rendering and prints a Markdown table.
 
-    .venv/bin/python postprocess/benchmarks/bench_io_render.py [--atoms N] [--frames K] [--keep DIR]
+    .venv/bin/python postprocess/benchmarks/bench_io_pictures.py [--atoms N] [--frames K] [--keep DIR]
 
 Targets: reading the 100k x 10 dump in under 2 s; a 68,000-particle picture in under 10 s.
 """
@@ -68,21 +68,21 @@ def main() -> None:
     _, t_vtu = timed(lambda: write_vtu(bed, work / "bed.vtu"))
     rows.append(("write_vtu (meshio, binary)", f"{bed.natoms:,} particles", t_vtu, ""))
 
-    _, t_import = timed(lambda: __import__("spdem.render"))
-    from spdem.render import render_agglomerate_series, render_frame
-    from spdem.render_style import RenderStyle
+    _, t_import = timed(lambda: __import__("spdem.pictures"))
+    from spdem.pictures import draw_agglomerate_series, draw_frame
+    from spdem.picture_style import PictureStyle
 
-    rows.append(("import spdem.render (pyvista, VTK)", "", t_import, ""))
-    _, t_r1 = timed(lambda: render_frame(bed, work / "bed_agglomerates.png", RenderStyle(window_size=(800, 1000))))
-    _, t_r2 = timed(lambda: render_frame(bed, work / "bed_broken_bonds.png",
-                                         RenderStyle(color_by="f_brokenBonds", window_size=(800, 1000))))
+    rows.append(("import spdem.pictures (pyvista, VTK)", "", t_import, ""))
+    _, t_r1 = timed(lambda: draw_frame(bed, work / "bed_agglomerates.png", PictureStyle(window_size=(800, 1000))))
+    _, t_r2 = timed(lambda: draw_frame(bed, work / "bed_broken_bonds.png",
+                                         PictureStyle(color_by="f_brokenBonds", window_size=(800, 1000))))
     rows += [
-        ("render_frame, first picture (EGL start-up)", f"{bed.natoms:,} particles, points_gaussian, 800x1000",
+        ("draw_frame, first picture (EGL start-up)", f"{bed.natoms:,} particles, points_gaussian, 800x1000",
          t_r1, "< 10 s"),
-        ("render_frame, next picture", f"{bed.natoms:,} particles, points_gaussian, 800x1000", t_r2, "< 10 s"),
+        ("draw_frame, next picture", f"{bed.natoms:,} particles, points_gaussian, 800x1000", t_r2, "< 10 s"),
     ]
-    _, t_agg = timed(lambda: render_agglomerate_series([bed] * 6, 68, work / "agglomerate.png"))
-    rows.append(("render_agglomerate_series", "6 panels x 500 sphere glyphs, 2400x400", t_agg, ""))
+    _, t_agg = timed(lambda: draw_agglomerate_series([bed] * 6, 68, work / "agglomerate.png"))
+    rows.append(("draw_agglomerate_series", "6 panels x 500 sphere glyphs, 2400x400", t_agg, ""))
 
     print(f"Machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}\n")
     print("| step | data | time (s) | target |")

@@ -1,10 +1,10 @@
 """Headless pictures of particle frames with pyvista (EGL offscreen, no display needed).
 
-* :func:`render_frame`: one frame to a PNG, spheres of true radius coloured by a column;
-* :func:`render_series`: one PNG per frame with a style shared over the series (same
-  camera and colour range, see :func:`spdem.render_style.fit_style`);
-* :func:`render_panels`: several frames side by side in one picture (Figure 9);
-* :func:`render_agglomerate_series`: one agglomerate, by id, taken from several frames
+* :func:`draw_frame`: one frame to a PNG, spheres of true radius coloured by a column;
+* :func:`draw_series`: one PNG per frame with a style shared over the series (same
+  camera and colour range, see :func:`spdem.picture_style.fit_style`);
+* :func:`draw_panels`: several frames side by side in one picture (Figure 9);
+* :func:`draw_agglomerate_series`: one agglomerate, by id, taken from several frames
   (e.g. the final frames of runs at different loads) and shown side by side with one
   scale, each panel centred on the agglomerate (Figure 10);
 * :func:`pick_central_agglomerate`: the agglomerate nearest the middle of the bed.
@@ -36,8 +36,8 @@ from tqdm import tqdm  # noqa: E402
 
 from .dump import Frame  # noqa: E402
 from .errors import SpdemInputError  # noqa: E402
-from .render_style import (  # noqa: E402
-    RenderStyle,
+from .picture_style import (  # noqa: E402
+    PictureStyle,
     camera_for_style,
     categorical_colors,
     fit_style,
@@ -50,14 +50,14 @@ pv.OFF_SCREEN = True
 __all__ = [
     "offscreen_available",
     "pick_central_agglomerate",
-    "render_agglomerate_series",
-    "render_frame",
-    "render_panels",
-    "render_series",
+    "draw_agglomerate_series",
+    "draw_frame",
+    "draw_panels",
+    "draw_series",
 ]
 
 AGGLOMERATE_COLUMN = "f_agglomerateID"
-DEFAULT_STYLE = RenderStyle()
+DEFAULT_STYLE = PictureStyle()
 StrPath = str | PathLike[str]
 
 
@@ -76,7 +76,7 @@ def offscreen_available() -> tuple[bool, str]:
     return True, ""
 
 
-def _add_particles(plotter: pv.Plotter, frame: Frame, style: RenderStyle) -> None:
+def _add_particles(plotter: pv.Plotter, frame: Frame, style: PictureStyle) -> None:
     """Add the frame's spheres, coloured per ``style``, to the active renderer."""
     if frame.natoms == 0:
         return
@@ -129,7 +129,7 @@ def _finish(plotter: pv.Plotter, out: Path) -> np.ndarray:
     return image
 
 
-def render_frame(frame: Frame, out: StrPath, style: RenderStyle = DEFAULT_STYLE, title: str | None = None) -> Path:
+def draw_frame(frame: Frame, out: StrPath, style: PictureStyle = DEFAULT_STYLE, title: str | None = None) -> Path:
     """Render one frame to the PNG ``out``; returns the path.
 
     Raises :class:`SpdemInputError` (naming file and column) if ``style.color_by`` is
@@ -151,10 +151,10 @@ def render_frame(frame: Frame, out: StrPath, style: RenderStyle = DEFAULT_STYLE,
     return out_path
 
 
-def render_series(
+def draw_series(
     frames: Sequence[Frame],
     out_dir: StrPath,
-    style: RenderStyle = DEFAULT_STYLE,
+    style: PictureStyle = DEFAULT_STYLE,
     stem: str = "frame",
     progress: bool = False,
 ) -> list[Path]:
@@ -162,16 +162,16 @@ def render_series(
     shared = fit_style(frames, style)
     out = Path(out_dir)
     return [
-        render_frame(f, out / f"{stem}_{f.timestep:012d}.png", shared, title=f"step {f.timestep}")
-        for f in tqdm(frames, disable=not progress, unit="frame", desc="render")
+        draw_frame(f, out / f"{stem}_{f.timestep:012d}.png", shared, title=f"step {f.timestep}")
+        for f in tqdm(frames, disable=not progress, unit="frame", desc="pictures")
     ]
 
 
-def render_panels(
+def draw_panels(
     frames: Sequence[Frame],
     out: StrPath,
     labels: Sequence[str] | None = None,
-    style: RenderStyle = DEFAULT_STYLE,
+    style: PictureStyle = DEFAULT_STYLE,
     centre_each: bool = False,
     layout: Literal["row", "column"] = "row",
 ) -> Path:
@@ -182,7 +182,7 @@ def render_panels(
     direction and distance), else all panels share one camera fitted to all frames.
     """
     if not frames:
-        raise ValueError("no frames to render")
+        raise ValueError("no frames to draw")
     if labels is not None and len(labels) != len(frames):
         raise ValueError("one label per frame is needed")
     if centre_each:
@@ -226,12 +226,12 @@ def pick_central_agglomerate(frame: Frame, column: str = AGGLOMERATE_COLUMN) -> 
     return int(uniq[np.argmin(((centroids - target) ** 2).sum(axis=1))])
 
 
-def render_agglomerate_series(
+def draw_agglomerate_series(
     frames: Sequence[Frame],
     agglomerate_id: int,
     out: StrPath,
     labels: Sequence[str] | None = None,
-    style: RenderStyle | None = None,
+    style: PictureStyle | None = None,
     column: str = AGGLOMERATE_COLUMN,
 ) -> Path:
     """The agglomerate ``agglomerate_id`` from each frame, side by side (the paper's Figure 10).
@@ -247,5 +247,5 @@ def render_agglomerate_series(
                 f"{f.describe()}: no particle with {column} = {agglomerate_id}", f.source or None, column=column
             )
         parts.append(f.select(sel))
-    style = style or RenderStyle(color_by=column, window_size=(400, 400), view="front")
-    return render_panels(parts, out, labels, style, centre_each=True)
+    style = style or PictureStyle(color_by=column, window_size=(400, 400), view="front")
+    return draw_panels(parts, out, labels, style, centre_each=True)

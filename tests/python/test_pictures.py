@@ -1,4 +1,4 @@
-"""Tests of spdem.render (headless pyvista) and spdem.render_style (shared camera/colours).
+"""Tests of spdem.pictures (headless pyvista) and spdem.picture_style (shared camera/colours).
 
 Picture tests use the ``offscreen`` fixture: they are skipped, with the reason, only if
 pyvista cannot create an offscreen OpenGL context on this machine.
@@ -11,8 +11,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 from PIL import Image
-from spdem import Frame, RenderStyle, SpdemInputError, fit_style
-from spdem.render_style import camera_for_bounds, categorical_colors
+from spdem import Frame, PictureStyle, SpdemInputError, fit_style
+from spdem.picture_style import camera_for_bounds, categorical_colors
 from spdem.synthetic import bed_frame
 
 
@@ -28,7 +28,7 @@ def test_fit_style_shares_camera_and_colour_range() -> None:
     a, b = _small_bed(), _small_bed()
     b.columns["f_brokenBonds"] = b.columns["f_brokenBonds"] + 10
     b.columns["z"] = b.columns["z"] + 0.05
-    style = fit_style([a, b], RenderStyle(color_by="f_brokenBonds"))
+    style = fit_style([a, b], PictureStyle(color_by="f_brokenBonds"))
     assert style.clim == (float(a["f_brokenBonds"].min()), float(b["f_brokenBonds"].max()))
     assert style.camera is not None and fit_style([a, b], style) == style  # set values are kept
 
@@ -47,10 +47,10 @@ def test_categorical_colors_repeat_palette() -> None:
 
 
 @pytest.mark.render
-def test_render_small_frame_glyphs(tmp_path: Path, offscreen: None) -> None:
-    from spdem.render import render_frame
+def test_picture_small_frame_glyphs(tmp_path: Path, offscreen: None) -> None:
+    from spdem.pictures import draw_frame
 
-    out = render_frame(_small_bed(), tmp_path / "small.png", RenderStyle(window_size=(320, 240)))
+    out = draw_frame(_small_bed(), tmp_path / "small.png", PictureStyle(window_size=(320, 240)))
     img = _image(out)
     assert img.shape == (240, 320, 3)
     assert img.std() > 0
@@ -59,21 +59,21 @@ def test_render_small_frame_glyphs(tmp_path: Path, offscreen: None) -> None:
 
 
 @pytest.mark.render
-def test_render_large_frame_points_gaussian_coloured_by_broken_bonds(tmp_path: Path, offscreen: None) -> None:
-    from spdem.render import render_frame
+def test_picture_large_frame_points_gaussian_coloured_by_broken_bonds(tmp_path: Path, offscreen: None) -> None:
+    from spdem.pictures import draw_frame
 
     frame = bed_frame(n_agg=12, n_sub=500, r_cyl=0.015, seed=2)
-    style = RenderStyle(color_by="f_brokenBonds", window_size=(300, 400), glyph_max=1000)
-    img = _image(render_frame(frame, tmp_path / "large.png", style))
+    style = PictureStyle(color_by="f_brokenBonds", window_size=(300, 400), glyph_max=1000)
+    img = _image(draw_frame(frame, tmp_path / "large.png", style))
     assert img.shape == (400, 300, 3) and img.std() > 0
 
 
 @pytest.mark.render
 def test_agglomerate_colour_is_its_palette_colour(tmp_path: Path, offscreen: None) -> None:
-    from spdem.render import render_frame
+    from spdem.pictures import draw_frame
 
     frame = _small_bed(1)  # agglomerate id 1: tab20 colour 1 (light blue 174, 199, 232)
-    img = _image(render_frame(frame, tmp_path / "one.png", RenderStyle(window_size=(200, 200))))
+    img = _image(draw_frame(frame, tmp_path / "one.png", PictureStyle(window_size=(200, 200))))
     lit = img[(img < 250).any(axis=2)]
     mean = lit.mean(axis=0)
     assert mean[2] > mean[0]  # blue dominates red in the particles
@@ -81,7 +81,7 @@ def test_agglomerate_colour_is_its_palette_colour(tmp_path: Path, offscreen: Non
 
 @pytest.mark.render
 def test_agglomerate_series_side_by_side(tmp_path: Path, offscreen: None) -> None:
-    from spdem.render import pick_central_agglomerate, render_agglomerate_series
+    from spdem.pictures import pick_central_agglomerate, draw_agglomerate_series
 
     frames = []
     for k in range(3):
@@ -89,19 +89,19 @@ def test_agglomerate_series_side_by_side(tmp_path: Path, offscreen: None) -> Non
         f.columns["z"] = f.columns["z"] * (1 - 0.1 * k)
         frames.append(f)
     agg = pick_central_agglomerate(frames[0])
-    out = render_agglomerate_series(frames, agg, tmp_path / "agg.png", ["a", "b", "c"],
-                                    RenderStyle(window_size=(150, 200)))
+    out = draw_agglomerate_series(frames, agg, tmp_path / "agg.png", ["a", "b", "c"],
+                                    PictureStyle(window_size=(150, 200)))
     img = _image(out)
     assert img.shape == (200, 450, 3)
     for k in range(3):
         assert img[:, 150 * k:150 * (k + 1)].std() > 0
     with pytest.raises(SpdemInputError, match="no particle with f_agglomerateID = 99"):
-        render_agglomerate_series(frames, 99, tmp_path / "none.png")
+        draw_agglomerate_series(frames, 99, tmp_path / "none.png")
 
 
 @pytest.mark.render
-def test_render_missing_colour_column(tmp_path: Path, offscreen: None) -> None:
-    from spdem.render import render_frame
+def test_picture_missing_colour_column(tmp_path: Path, offscreen: None) -> None:
+    from spdem.pictures import draw_frame
 
     with pytest.raises(SpdemInputError, match="no column 'f_nosuch'"):
-        render_frame(_small_bed(), tmp_path / "x.png", RenderStyle(color_by="f_nosuch"))
+        draw_frame(_small_bed(), tmp_path / "x.png", PictureStyle(color_by="f_nosuch"))

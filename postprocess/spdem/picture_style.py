@@ -1,6 +1,6 @@
 """Colours and camera for pictures of particle frames, shared across a series (no VTK needed).
 
-A :class:`RenderStyle` fixes what a series of pictures has in common: the column the
+A :class:`PictureStyle` fixes what a series of pictures has in common: the column the
 spheres are coloured by, the colour map, the colour range, the camera and the picture
 size. :func:`fit_style` fills in the colour range and camera from all frames of a series,
 so every picture of it is comparable (same scale, same framing).
@@ -31,7 +31,7 @@ from .dump import Frame
 __all__ = [
     "CATEGORICAL_COLUMNS",
     "Camera",
-    "RenderStyle",
+    "PictureStyle",
     "camera_for_bounds",
     "camera_for_style",
     "categorical_colors",
@@ -57,7 +57,7 @@ VIEW_ANGLE_DEG = 30.0
 
 
 @dataclass(frozen=True)
-class RenderStyle:
+class PictureStyle:
     """What the pictures of one series share.
 
     Attributes
@@ -180,12 +180,12 @@ def camera_for_bounds(
 BAR_LEFT_FRACTION = 0.8
 
 
-def shows_scalar_bar(style: RenderStyle) -> bool:
+def shows_scalar_bar(style: PictureStyle) -> bool:
     """True if pictures in ``style`` carry a colour bar (sequential colouring with ``scalar_bar``)."""
     return style.scalar_bar and style.color_by is not None and not style.is_categorical()
 
 
-def camera_for_style(bounds: np.ndarray, style: RenderStyle) -> Camera:
+def camera_for_style(bounds: np.ndarray, style: PictureStyle) -> Camera:
     """:func:`camera_for_bounds` with the view and size of ``style``, leaving room for its colour bar."""
     left = BAR_LEFT_FRACTION if shows_scalar_bar(style) else 1.0
     return camera_for_bounds(bounds, style.view, style.window_size, left_fraction=left)
@@ -202,7 +202,7 @@ def sequential_colors(values: np.ndarray, cmap: str, clim: tuple[float, float] |
     return np.rint(rgba[:, :3] * 255).astype(np.uint8)
 
 
-def fit_style(frames: Sequence[Frame], style: RenderStyle = RenderStyle()) -> RenderStyle:
+def fit_style(frames: Sequence[Frame], style: PictureStyle = PictureStyle()) -> PictureStyle:
     """``style`` with the camera and sequential colour range fixed over all ``frames``.
 
     Values already set in ``style`` (``camera``, ``clim``) are kept.
