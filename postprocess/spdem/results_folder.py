@@ -1,5 +1,9 @@
 """A results folder laid out by convention, turned into the report (``spdem report``).
 
+:func:`write_report` is the one report path of the package: the scenes' report and demo
+(:func:`spdem.scenes.analysis.postprocess`) fill a :class:`FolderContents` from their own
+tables and call it too, so plots and pictures are the same whatever the command.
+
 Layout (every part optional)::
 
     RESULTS/
@@ -38,6 +42,7 @@ from .errors import SpdemInputError
 from .log_series import porosity_series, stress_strain_series
 from .porosity import PorosityCase
 from .report import build_report
+from .report_pictures import PictureFrames, report_pictures
 from .results import (
     CompressionResult,
     TensileResult,
@@ -46,7 +51,8 @@ from .results import (
 )
 from .targets import PAPER
 
-__all__ = ["Conventions", "FolderContents", "find_dumps", "find_log", "read_results_folder", "report_from_folder"]
+__all__ = ["Conventions", "FolderContents", "find_dumps", "find_log", "read_results_folder", "report_from_folder",
+           "write_report"]
 
 StrPath = str | PathLike[str]
 LOG_NAMES = ("log.liggghts", "log.lammps")
@@ -89,6 +95,7 @@ class FolderContents:
     tensile_frames: list[tuple[float, Frame]] = field(default_factory=list)
     compression_frames: list[tuple[float, Frame]] = field(default_factory=list)
     bed_final_frames: dict[tuple[float, float], Frame] = field(default_factory=dict)
+    settled_bed_frame: Frame | None = None
     sources: list[Path] = field(default_factory=list)
 
 
@@ -182,66 +189,23 @@ def read_results_folder(results: StrPath, conv: Conventions = Conventions()) -> 
     return contents
 
 
-def _nearest(frames: list[tuple[float, Frame]], targets: Sequence[float]) -> list[tuple[float, Frame]]:
-    chosen: list[tuple[float, Frame]] = []
-    strains = np.array([s for s, _ in frames])
-    for target in targets:
-        if target > strains.max() + 0.01:
-            continue
-        pick = frames[int(np.argmin(np.abs(strains - target)))]
-        if not chosen or chosen[-1][1] is not pick[1]:
-            chosen.append(pick)
-    return chosen
-
-
-def _pictures(contents: FolderContents, out: Path) -> list[tuple[str, Path]]:
-    from .pictures import (
-        pick_central_agglomerate,
-        draw_agglomerate_series,
-        draw_panels,
-    )
-    from .picture_style import PictureStyle
-
-    pics: list[tuple[str, Path]] = []
-    pic_dir = out / "pictures"
-    for name, frames, targets, fig in (
-        ("tensile", contents.tensile_frames, (0.0, 0.02, 0.05, 0.10), "Figure 4"),
-        ("compression", contents.compression_frames, (0.0, 0.4), "Figure 6"),
-    ):
-        if not frames or not frames[0][1].has(BROKEN_BONDS_COLUMN):
-            continue
-        chosen = _nearest(frames, targets)
-        extent = np.ptp(chosen[-1][1].positions, axis=0)
-        lying = max(extent[0], extent[1]) > extent[2]  # long axis horizontal: stack the panels
-        size = (900, 300) if lying else (420, 620)
-        view = "side" if extent[1] > extent[0] else "front"  # look across the long axis
-        style = PictureStyle(color_by=BROKEN_BONDS_COLUMN, window_size=size, cmap="plasma", view=view)
-        labels = [f"strain {s * 100:.1f} %" for s, _ in chosen]
-        path = draw_panels([f for _, f in chosen], pic_dir / f"{name}_broken_bonds.png", labels, style,
-                             layout="column" if lying else "row")
-        pics.append((f"{name.capitalize()} test coloured by broken bonds per particle ({fig})", path))
-    for temp in sorted({t for t, _ in contents.bed_final_frames}):
-        keys = sorted(k for k in contents.bed_final_frames if k[0] == temp)
-        beds = [contents.bed_final_frames[k] for k in keys]
-        labels = [f"{load:g} kPa" for _, load in keys]
-        if not all(f.has("f_agglomerateID") for f in beds):
-            continue
-        style = PictureStyle(color_by="f_agglomerateID", window_size=(360, 640))
-        path = draw_panels(beds, pic_dir / f"bed_{temp:g}C.png", labels, style)
-        pics.append((f"Final beds at {temp:g} C coloured by agglomerate (Figure 9)", path))
-        agg = pick_central_agglomerate(beds[0])
-        path = draw_agglomerate_series(beds, agg, pic_dir / f"agglomerate_{agg}_{temp:g}C.png", labels)
-        pics.append((f"Agglomerate {agg} (near the bed centre) at {temp:g} C (Figure 10)", path))
-    return pics
-
-
-def report_from_folder(
-    results: StrPath, out_dir: StrPath, conv: Conventions = Conventions(), pictures: bool = True
+def write_report(
+    contents: FolderContents,
+    out_dir: StrPath,
+    conv: Conventions = Conventions(),
+    pictures: bool = True,
+    title: str | None = None,
+    picture_dir: StrPath | None = None,
+    notes: list[str] | None = None,
 ) -> Path:
-    """Read a results folder and write ``OUT/report.md``; returns its path."""
-    contents = read_results_folder(results, conv)
+    """The one report path: plots, pictures (:mod:`spdem.report_pictures`, into
+    ``picture_dir``, default ``OUT/pictures``) and ``OUT/report.md`` of analysed results;
+    returns the report's path. Reasons for missing pictures are appended to ``notes``."""
     out = Path(out_dir)
-    pics = _pictures(contents, out) if pictures else []
+    notes = [] if notes is None else notes
+    frames = PictureFrames(contents.tensile_frames, contents.compression_frames, contents.settled_bed_frame,
+                           contents.bed_final_frames)
+    pics = report_pictures(frames, Path(picture_dir) if picture_dir else out / "pictures", notes) if pictures else []
     return build_report(
         out,
         tensile=contents.tensile,
@@ -251,4 +215,12 @@ def report_from_folder(
         steady_tol=conv.steady_tol,
         pictures=pics,
         sources=contents.sources,
+        **({"title": title} if title else {}),
     )
+
+
+def report_from_folder(
+    results: StrPath, out_dir: StrPath, conv: Conventions = Conventions(), pictures: bool = True
+) -> Path:
+    """Read a results folder and write ``OUT/report.md``; returns its path."""
+    return write_report(read_results_folder(results, conv), out_dir, conv, pictures)

@@ -9,9 +9,10 @@ into ``out``:
 - ``plots/``: stress-strain (tensile, compression), broken bonds, porosity against
   time per temperature, final porosity against load (spdem.plots);
 - ``pictures/``: the bed coloured by agglomerate, one agglomerate across loads, the
-  specimens coloured by broken bonds (spdem.pictures; skipped with a note if no
+  specimens coloured by broken bonds (spdem.report_pictures; skipped with a note if no
   off-screen OpenGL is available);
-- ``report/report.md``: spdem's report (spdem.report.build_report) of the same data.
+- ``report/report.md``: spdem's report of the same data, through the package's one report
+  path (spdem.results_folder.write_report, also behind ``spdem report``).
 
 Definitions: tensile stress = mean of the two end forces / (pi R^2), strain = (L - L0)/L0;
 compression stress = mean plate force / (pi R^2), strain = (H0 - gap)/H0; bed porosity by
@@ -169,57 +170,24 @@ def _fmt(x: Any, unit: str = "", digits: int = 3) -> str:
     return f"{x:.{digits}g}{(' ' + unit) if unit else ''}"
 
 
-def _pictures(specimens: Path, work: Path, out: Path, cases: list[dict], notes: list[str]) -> list[tuple[str, Path]]:
-    pics: list[tuple[str, Path]] = []
+def _picture_frames(specimens: Path, work: Path, cases: list[dict], notes: list[str]) -> dict[str, Any]:
+    """The frames the report pictures (spdem.report_pictures): the decks' dumps at given strains
+    (``dump.<scene>_e<strain>``), the settled bed and each loaded run's final frame."""
+    from spdem.dump import read_dump
+    found: dict[str, Any] = {"tensile_frames": [], "compression_frames": [], "settled_bed_frame": None,
+                             "bed_final_frames": {}}
     try:
-        from spdem.pictures import offscreen_available
-        ok, why = offscreen_available()
-        if not ok:
-            notes.append(f"pictures skipped: no off-screen rendering ({why})")
-            return pics
-        from spdem.dump import read_dump
-        from spdem.pictures import pick_central_agglomerate, draw_agglomerate_series, draw_frame, draw_panels
-        from spdem.picture_style import PictureStyle, fit_style
-    except Exception as exc:  # noqa: BLE001
-        notes.append(f"pictures skipped: {type(exc).__name__}: {exc}")
-        return pics
-    pdir = out / "pictures"
-    pdir.mkdir(parents=True, exist_ok=True)
-    # specimens coloured by broken bonds
-    for scene, cap in (("tensile", "Tensile specimen at strains {s} (Figure 4), coloured by broken bonds"),
-                       ("compression", "Compressed agglomerate at strains {s} (Figure 6), coloured by broken bonds")):
-        files = sorted((specimens / scene).glob(f"dump.{scene}_e*"))
-        if not files:
-            continue
-        frames = [read_dump(f)[-1] for f in files]
-        labels = [f.name.split("_e")[-1] for f in files]
-        try:
-            style = fit_style(frames, PictureStyle(color_by="f_brokenBonds", view="front"))
-            p = draw_panels(frames, pdir / f"{scene}_frames.png", labels=[f"strain {x}" for x in labels], style=style)
-            pics.append((cap.format(s=", ".join(labels)), p))
-        except Exception as exc:  # noqa: BLE001
-            notes.append(f"{scene} pictures failed: {type(exc).__name__}: {exc}")
-    # settled bed and final beds coloured by agglomerate
-    bed_dump = work / "bed_generation" / "bed.dump"
-    finals = [(c, c["dir"]) for c in cases if (Path(c["dir"]) / "final.dump").is_file()]
-    try:
+        for scene in ("tensile", "compression"):
+            found[f"{scene}_frames"] = [(float(f.name.split("_e")[-1]), read_dump(f)[-1])
+                                        for f in sorted((specimens / scene).glob(f"dump.{scene}_e*"))]
+        bed_dump = work / "bed_generation" / "bed.dump"
         if bed_dump.is_file():
-            fr = read_dump(bed_dump)[-1]
-            pics.append(("Settled bed, coloured by agglomerate (Figure 1, right)",
-                         draw_frame(fr, pdir / "bed_settled.png", PictureStyle(color_by="f_agglomerateID"))))
-        for temp in sorted({c["temperature"] for c, _ in finals}):
-            sel = sorted([(c, d) for c, d in finals if c["temperature"] == temp], key=lambda x: x[0]["load"])
-            frames = ([read_dump(bed_dump)[-1]] if bed_dump.is_file() else []) + [read_dump(Path(d) / "final.dump")[-1] for _, d in sel]
-            labels = (["settled"] if bed_dump.is_file() else []) + [f"{c['load']:g} kPa" for c, _ in sel]
-            style = fit_style(frames, PictureStyle(color_by="f_agglomerateID"))
-            pics.append((f"Final beds at {temp:g} C: {', '.join(labels)} (Figure 9)",
-                         draw_panels(frames, pdir / f"bed_final_{temp:g}C.png", labels=labels, style=style)))
-            aid = pick_central_agglomerate(frames[0])
-            pics.append((f"One agglomerate near the middle of the bed at {temp:g} C across loads (Figure 10)",
-                         draw_agglomerate_series(frames, aid, pdir / f"agglomerate_{temp:g}C.png", labels=labels)))
-    except Exception as exc:  # noqa: BLE001
-        notes.append(f"bed pictures failed: {type(exc).__name__}: {exc}")
-    return pics
+            found["settled_bed_frame"] = read_dump(bed_dump)[-1]
+        found["bed_final_frames"] = {(c["temperature"], c["load"]): read_dump(Path(c["dir"]) / "final.dump")[-1]
+                                     for c in cases if (Path(c["dir"]) / "final.dump").is_file()}
+    except Exception as exc:  # noqa: BLE001 - a broken dump costs its pictures, not the report
+        notes.append(f"pictures skipped: reading the dumps failed: {type(exc).__name__}: {exc}")
+    return found
 
 
 def _scale_dirs(work: Path) -> dict[str, Path]:
@@ -276,23 +244,26 @@ def postprocess(work: Path, out: Path, effects: dict | None = None, sets: dict |
     summary["bed_compression"] = [{k: v for k, v in c.items() if k not in ("table", "ramp")} for c in cases]
     if effects:
         summary["effects"] = {k: effects[k] for k in ("scene", "ratio_loop_time", "ratio_wall_time", "repeats", "note") if k in effects}
-    # plots and report through spdem
+    # plots, pictures and the report: spdem's one report path (spdem.results_folder.write_report)
     from spdem.porosity import PorosityCase
-    from spdem.report import build_report
+    from spdem.results_folder import Conventions, FolderContents, write_report
     bed_cases = [PorosityCase(c["temperature"], c["load"], c["table"]["time_load"], c["table"]["porosity"]) for c in cases
                  if len(c["table"]["time_load"]) >= 2]
     main = "reduced" if "reduced" in results else next(iter(results), None)
-    pictures = _pictures(_scale_dirs(work).get(main, work) if main else work, work, out, cases, notes)
     window = None
     if cases:
         window = max(json.loads((Path(c["dir"]) / "manifest.json").read_text())["parameters"]["steady_window"] for c in cases)
     tol = max((json.loads((Path(c["dir"]) / "manifest.json").read_text())["parameters"]["steady_tol"] for c in cases), default=1e-3)
     r = results.get(main, {}) if main else {}
-    report = build_report(out / "report", tensile=r.get("tensile"), compression=r.get("compression"), bed_cases=bed_cases,
-                          steady_window=window, steady_tol=tol, pictures=[(c, p) for c, p in pictures],
-                          sources=[str(work)], title="Sub-particle DEM demo (reduced scale): results against the paper")
+    contents = FolderContents(tensile=r.get("tensile"), compression=r.get("compression"), bed_cases=bed_cases,
+                              sources=[work],
+                              **_picture_frames(_scale_dirs(work).get(main, work) if main else work, work, cases, notes))
+    report = write_report(contents, out / "report", Conventions(steady_window=window, steady_tol=tol),
+                          title="Sub-particle DEM demo (reduced scale): results against the paper",
+                          picture_dir=out / "pictures", notes=notes)
+    pictures = sorted((out / "pictures").glob("*.png"))
     summary["report"] = str(report)
-    summary["pictures"] = [str(p) for _, p in pictures]
+    summary["pictures"] = [str(p) for p in pictures]
     summary["notes"] = notes
     timing = out / "timing.json"
     (out / "summary.json").write_text(json.dumps(summary, indent=1, default=str) + "\n")
