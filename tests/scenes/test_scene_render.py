@@ -277,3 +277,22 @@ def test_decks_folder_is_in_sync_with_templates(tmp_path):
             if not ref.is_file() or ref.read_bytes() != f.read_bytes():
                 stale.append(str(f.relative_to(fresh)))
     assert not stale, f"decks/ is out of date (run 'make decks'): {stale}"
+
+
+def test_outside_a_checkout_the_scenes_fail_clearly_or_use_spdem_root(tmp_path):
+    """A non-editable install (the package copied away from the checkout) must not fall back
+    to built-in constants: rendering fails naming the missing file and the two fixes; with
+    SPDEM_ROOT it renders the same deck as the checkout."""
+    import os
+    import shutil
+    shutil.copytree(ROOT / "postprocess" / "spdem", tmp_path / "site" / "spdem",
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    code = "import sys; from spdem.scenes import render_text; sys.stdout.write(render_text('tensile', {})[0])"
+    env = {k: v for k, v in os.environ.items() if k not in ("SPDEM_ROOT", "SPDEM_TEMPLATES")}
+    env["PYTHONPATH"] = str(tmp_path / "site")
+    r = subprocess.run([PY, "-c", code], env=env, capture_output=True, text=True, cwd=tmp_path)
+    assert r.returncode != 0
+    assert "normal_model_hooke_bond.h" in r.stderr and "pip install -e postprocess" in r.stderr and "SPDEM_ROOT" in r.stderr
+    r = subprocess.run([PY, "-c", code], env={**env, "SPDEM_ROOT": str(ROOT)}, capture_output=True, text=True, cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout == render_text("tensile", {})[0]

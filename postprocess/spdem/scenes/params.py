@@ -26,7 +26,7 @@ Time step: the contact model refuses dt above its stability limit
 dt_crit = C exp(-D zeta) sqrt(m_min / k_max), k_max = f max(K_N, 2.5 K_T), zeta the normal
 damping ratio of the lightest pair, with C and D read from the model's source
 (``dt_crit_coeff()``, ``damping_stability()`` in plugin/normal_model_hooke_bond.h, 0.3
-and 2.6 when written): without damping the limit is 0.3 sqrt(m/k); with the contact
+and 2.6 when written; an error naming the file if it cannot be read): without damping the limit is 0.3 sqrt(m/k); with the contact
 damping, bonded agglomerates were measured to break up at smaller steps. The renderer
 applies the same limit before LIGGGHTS runs (see ``dt_limit``). Decks use dt = ``dt_factor`` sqrt(m_min / k_max) with
 dt_factor = 0.1 by default (the paper's 1e-7 s is 0.036 sqrt(m/k)); a time step given by
@@ -36,6 +36,7 @@ hand above the limit is refused here with the limit in the message.
 from __future__ import annotations
 
 import math
+import os
 import re
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -59,31 +60,51 @@ FIT_SLOPE = -0.52           # 1/C, ln f = FIT_SLOPE (T - FIT_T0)
 FIT_T0 = 31.0               # C, softening start of the fit
 T_RANGE = (30.0, 39.0)
 
-ROOT = Path(__file__).resolve().parents[3]
+def _checkout_root() -> Path:
+    """The repository checkout whose templates/, plugin/ and sets/ the scenes read: SPDEM_ROOT,
+    else the folder three levels above this file (postprocess/spdem/scenes in a checkout)."""
+    given = os.environ.get("SPDEM_ROOT")
+    return Path(given).expanduser().resolve() if given else Path(__file__).resolve().parents[3]
+
+
+ROOT = _checkout_root()
+CHECKOUT_HINT = ("install with 'pip install -e postprocess' from the checkout, "
+                 "or set SPDEM_ROOT=/path/to/checkout")
 MODEL_SOURCE = ROOT / "plugin" / "normal_model_hooke_bond.h"
-DEFAULT_DT_CRIT_COEFF = 0.3
 
 
-DEFAULT_DAMPING_STABILITY = 2.6
+def checkout_path(rel: str) -> Path:
+    """ROOT / rel, which must exist (spdem.scenes reads the repository's files); a clear error
+    naming what is missing and how to fix it otherwise."""
+    path = ROOT / rel
+    if not path.exists():
+        raise SceneError("checkout", f"spdem.scenes needs the repository's {rel}, and {path} does not exist: "
+                                     f"{CHECKOUT_HINT}")
+    return path
 
 
-def _model_constant(name: str, default: float, source: Path) -> float:
+def _model_constant(name: str, source: Path) -> float:
+    """The number returned by ``name()`` in the model's source; never a silent default."""
     try:
         text = source.read_text()
-    except OSError:
-        return default
+    except OSError as exc:
+        raise SceneError("checkout", f"spdem.scenes reads the time-step rule from {source} and cannot ({exc.strerror}): "
+                                     f"{CHECKOUT_HINT}") from None
     m = re.search(name + r"\(\)\s*\{\s*return\s*([0-9.eE+-]+)\s*;", text)
-    return float(m.group(1)) if m else default
+    if not m:
+        raise SceneError("checkout", f"{source} has no '{name}() {{ return <number>; }}': the scenes' time-step rule "
+                                     "must be read from the model it belongs to")
+    return float(m.group(1))
 
 
 def dt_crit_coeff(source: Path = MODEL_SOURCE) -> float:
     """C in the model's dt_crit = C exp(-D zeta) sqrt(m_min/k_max), read from the plugin source."""
-    return _model_constant("dt_crit_coeff", DEFAULT_DT_CRIT_COEFF, source)
+    return _model_constant("dt_crit_coeff", source)
 
 
 def damping_stability(source: Path = MODEL_SOURCE) -> float:
     """D in the model's dt_crit = C exp(-D zeta) sqrt(m_min/k_max), read from the plugin source."""
-    return _model_constant("damping_stability", DEFAULT_DAMPING_STABILITY, source)
+    return _model_constant("damping_stability", source)
 
 
 # ---------------------------------------------------------------- temperature

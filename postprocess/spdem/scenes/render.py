@@ -24,14 +24,15 @@ import jinja2
 
 from . import params as P
 from .errors import SceneError
+from .runner import LIGGGHTS  # one binary: SPDEM_LIGGGHTS or build/bin/liggghts
 from .scenes import TEMPLATE_DIR, g, get_scene
 
-LIGGGHTS = P.ROOT / "build" / "bin" / "liggghts"
 
 
 def environment(template_dir: Path = TEMPLATE_DIR) -> jinja2.Environment:
     if not (template_dir / "common.j2").is_file():
-        raise SceneError("templates", f"{template_dir}/common.j2 does not exist (set SPDEM_TEMPLATES to the templates/ folder)")
+        raise SceneError("checkout", f"spdem.scenes needs the repository's templates/, and {template_dir}/common.j2 does not "
+                                     f"exist: {P.CHECKOUT_HINT} (or SPDEM_TEMPLATES=/path/to/templates)")
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(template_dir)), undefined=jinja2.StrictUndefined,
                              keep_trailing_newline=True, trim_blocks=False, lstrip_blocks=False)
     env.filters["g"] = g
