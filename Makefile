@@ -1,5 +1,6 @@
 # Sub-particle DEM toolkit: top-level targets.
 #   make test      build what is missing, run the whole suite (README command 2)
+#   make test-fast the suite without the tests marked slow (each over ~10 s); make test-slow: only those
 #   make demo      the reduced-scale reproduction of the paper (README command 1)
 #   make liggghts  build/bin/liggghts: LIGGGHTS 3.8.0 (Open MPI) with plugin/ compiled in
 #   make venv      .venv with the pinned Python packages and postprocess/ installed
@@ -14,7 +15,7 @@ PLUGIN_FILES := $(wildcard plugin/*.h plugin/*.cpp)
 BUILD_INPUTS := $(PLUGIN_FILES) $(wildcard patches/*.patch) build-config/Makefile.subparticle \
                 build-config/style_contact_model.whitelist scripts/build-liggghts.sh
 
-.PHONY: all liggghts venv test test-fast demo decks validate bench calibrate clean
+.PHONY: all liggghts venv test test-fast test-slow demo decks validate bench calibrate clean
 
 all: liggghts venv
 
@@ -32,6 +33,9 @@ test: liggghts venv
 
 test-fast: liggghts venv
 	$(PY) -m pytest tests -q -ra -m "not slow"
+
+test-slow: liggghts venv
+	$(PY) -m pytest tests -q -ra -m slow
 
 decks: venv
 	$(PY) -m spdem.scenes.render_defaults

@@ -11,7 +11,7 @@ from lmp import LIGGGHTS  # noqa: E402
 
 
 def pytest_configure(config: pytest.Config) -> None:
-    config.addinivalue_line("markers", "slow: longer scene runs (deselect with -m 'not slow')")
+    config.addinivalue_line("markers", "slow: over about 10 s each on the 2-core machine (make test-fast deselects them, make test-slow runs only them)")
     config.addinivalue_line("markers", "mpi: runs with 2 MPI ranks")
 
 

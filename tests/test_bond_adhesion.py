@@ -74,6 +74,7 @@ def squeeze_cycles(workdir: Path, extra: str) -> tuple[list[float], list[float]]
     return overlap, volume
 
 
+@pytest.mark.slow
 def test_cyclic_squeezing_does_not_ratchet(liggghts: Path, tmp_path: Path) -> None:
     """Creep (tension and shear) and adhesion of new contacts on: three squeezes of a bonded
     ball by 14 % of its height. The largest overlap stays elastic (below 0.1 r_i) and the

@@ -77,6 +77,7 @@ def test_fast_impact_breaks_many_bonds_stably(liggghts: Path, tmp_path: Path, np
     assert broken / (broken + intact) > 0.05         # many bonds broke at once
 
 
+@pytest.mark.slow
 @pytest.mark.mpi
 def test_fast_impact_one_and_two_ranks_agree(liggghts: Path, tmp_path: Path) -> None:
     res = []

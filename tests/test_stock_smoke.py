@@ -20,6 +20,7 @@ import pytest
 from lmp import read_table, run_deck
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("nprocs", [1, pytest.param(2, marks=pytest.mark.mpi)])
 def test_stock_packing_settles_to_predicted_height(liggghts: Path, tmp_path: Path, nprocs: int) -> None:
     run_deck("stock_packing.in", tmp_path, nprocs=nprocs)

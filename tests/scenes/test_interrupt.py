@@ -32,6 +32,7 @@ def processes_in(directory: Path) -> list[int]:
     return found
 
 
+@pytest.mark.slow
 @pytest.mark.mpi
 @pytest.mark.skipif(not Path("/proc/self/cwd").exists(), reason="needs /proc")
 def test_sigterm_ends_the_mpi_ranks(liggghts, tmp_path):

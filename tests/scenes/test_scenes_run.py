@@ -45,6 +45,7 @@ def agglomerate(liggghts, tmp_path_factory) -> Path:
     return d
 
 
+@pytest.mark.slow
 def test_agglomerate_packing_and_coordination(agglomerate):
     m = measure_agglomerate(agglomerate)
     assert m["n"] == 63                                   # 0.5 (5.5/1.1)^3
@@ -61,6 +62,7 @@ def test_agglomerate_packing_and_coordination(agglomerate):
     assert sf.header["bond_gap"] == pytest.approx(0.001)
 
 
+@pytest.mark.slow
 def test_friction_while_packing_gives_a_looser_agglomerate(agglomerate, tmp_path):
     """Frictional packing (mu 0.5, translation only) jams before random close packing:
     measured on the 7.5 mm reduced sphere, core 0.51 against 0.65, coordination 3.6 against 5.6."""
@@ -86,6 +88,7 @@ def short_cylinder(liggghts, tmp_path_factory) -> Path:
     return d / "agglomerate.txt"
 
 
+@pytest.mark.slow
 def test_tensile_carries_load_then_fails(short_cylinder, tmp_path):
     render("tensile", {"template": str(short_cylinder), "strain_max": 0.06, "dump_strains": ""}, tmp_path)
     out = run(tmp_path)
@@ -96,7 +99,11 @@ def test_tensile_carries_load_then_fails(short_cylinder, tmp_path):
     assert np.all(np.diff(t["strain"]) > 0) and t["strain"][-1] == pytest.approx(0.06, abs=0.002)
     assert t["broken"][0] == 0 and t["broken"][-1] > 0 and np.all(np.diff(t["broken"]) >= 0)
     assert abs(t["stress"][-10:]).max() < 0.3 * smax, "after the peak the specimen has failed"
-    assert words(out, "SPECIMEN")["atoms"] == words(out, "TENSILE_DONE").get("atoms", words(out, "SPECIMEN")["atoms"])
+    # no sub-particle lost during the pull: the table's atom count (every row, the last one at the
+    # end of the pull) is the specimen's, which is the template's
+    n = json.loads((tmp_path / "manifest.json").read_text())["context"]["nspheres"]
+    assert words(out, "SPECIMEN")["atoms"] == n
+    assert np.all(t["atoms"] == n), f"atoms lost during the pull: {t['atoms'].min():g} of {n}"
 
 
 # ------------------------------------------------------------------ compression
@@ -129,14 +136,18 @@ def small_bed(liggghts, tmp_path_factory) -> Path:
     return d
 
 
+@pytest.mark.slow
 def test_bed_settles_at_rest_with_porosity_in_range(small_bed):
     out = (small_bed / "run.out").read_text()
     assert "INSERTED atoms 630 agglomerates 10" in out
     assert "SETTLED at rest" in out
     b = words(out, "BED")
     assert b["ke_ratio"] < 1e-3, "kinetic energy below 0.1 % of the bed's potential energy"
-    # a 10-agglomerate bed in a cylinder 2.5 agglomerate diameters wide: walls loosen it
-    assert 0.35 <= b["porosity"] <= 0.65, b
+    # a 10-agglomerate bed in a cylinder 2.5 agglomerate diameters wide: walls loosen it.
+    # Measured 0.5666 on 1 rank and 0.5676 on 2 (the paths part at round-off); the band is
+    # about 15 times that spread. Outside it: the same bed settled with friction 0.5 (0.586),
+    # e.g. a settling aid left on through the final rest check.
+    assert 0.55 <= b["porosity"] <= 0.585, b
     t = read_table(small_bed / "bed.txt")
     assert t["height"][-1] < t["height"][0], "the bed fell and settled"
     assert (small_bed / "bed.restart").stat().st_size > 0
@@ -147,6 +158,36 @@ def test_bed_settles_at_rest_with_porosity_in_range(small_bed):
     assert len(np.unique(f["f_agglomerateID"])) == 10
 
 
+def test_bed_porosity_is_eq6_of_the_highest_top(liggghts, tmp_path):
+    """Eq. 6 in the bed_generation deck on atoms placed by hand: 2 agglomerates' worth of
+    sub-particles on a loose lattice (no two within bonding distance), one of them alone at
+    z = 0.03 m. The deck's porosity must be 1 - N (4/3) pi R^3 / (pi R_cyl^2 H), N = 2,
+    R = 5.5 mm (the agglomerate radius), R_cyl = 14 mm, H = 0.03 m + r_i (the highest
+    sub-particle top). Run for one step and one check of 1e-4 s: the atoms fall 5e-8 m."""
+    from spdem.scenes.packing import write_bed_data
+    from spdem.scenes.params import material
+    from spdem.targets import PAPER
+    rc, n_agg, z_top = 0.014, 2, 0.03
+    render("bed_generation", {"n_agg": n_agg, "cyl_radius": rc, "cyl_height": 0.07, "drag_time": 0,
+                              "check_time": 1e-4, "max_time": 1e-4, "restart_time": 0}, tmp_path)
+    ctx = json.loads((tmp_path / "manifest.json").read_text())["context"]
+    r = material("reduced").r_sub
+    n = n_agg * ctx["nspheres"]
+    side = np.arange(-2.5, 2.6) * 3 * r                     # 6 x 6 columns, 3 r_i apart
+    grid = np.array([(x, y, 0.01 + 3 * r * k) for k in range(8) for x in side for y in side])
+    pts = np.vstack([grid[: n - 1], [[0.0, 0.0, z_top]]])
+    assert np.hypot(pts[:, 0], pts[:, 1]).max() + r < rc and pts[:-1, 2].max() < z_top - 2 * r
+    write_bed_data(tmp_path / "bed_atoms.data", [pts], r, material("reduced").density, ctx["box"])
+    out = run(tmp_path)
+    assert f"INSERTED atoms {n} " in out and " bonds 0" in out
+    b = words(out, "BED")
+    height = z_top + r
+    expected = 1 - n_agg * 4 / 3 * np.pi * PAPER.bed_agglomerate_radius**3 / (np.pi * rc**2 * height)
+    assert b["height"] == pytest.approx(height, abs=1e-6)
+    assert b["porosity"] == pytest.approx(expected, abs=1e-5)
+
+
+@pytest.mark.slow
 def test_loaded_plate_goes_down_and_stops(small_bed, tmp_path):
     render("bed_compression", {"bed": str(small_bed), "temperature": 39, "load": 3.0, "ramp_time": 0.003,
                                "steady_window": 0.012, "min_time": 0.01, "max_time": 0.15, "steady_tol": 0.003}, tmp_path)
@@ -176,6 +217,7 @@ def test_loaded_plate_goes_down_and_stops(small_bed, tmp_path):
     assert np.all(np.diff(ramp["factor"]) < 0)
 
 
+@pytest.mark.slow
 def test_loaded_run_resumes_where_it_was_interrupted(small_bed, tmp_path):
     """A restart in the middle of a loaded run (hard case of issue 6, scene level): the run is
     made once to the end; then resumed from its last periodic restart file, as after an
@@ -210,6 +252,40 @@ def test_loaded_run_resumes_where_it_was_interrupted(small_bed, tmp_path):
     assert final["atoms"] == ref_final["atoms"] and final["broken"] == ref_final["broken"]
 
 
+TINY_BED = {"n_agg": 6, "cyl_radius": 0.012, "cyl_height": 0.06, "check_time": 0.002, "max_time": 0.2,
+            "restart_time": 0.0}
+TINY_LOAD = {"temperature": 39, "load": 3.0, "ramp_time": 0.002, "steady_window": 0.008, "min_time": 0.004,
+             "max_time": 0.03, "steady_tol": 0.003, "restart_time": 0.0, "dump_final": False}
+# 1 and 2 ranks sum the contact forces in another order: the paths part at round-off and the
+# bed comes to rest a little differently (measured: the 10-agglomerate bed 0.5666 on 1 rank,
+# 0.5676 on 2; this tiny bed 0.5194 and 0.5192, loaded 0.4349 on both with 21 broken bonds on
+# both); bond counts are the same. The tolerance is five times the largest of those gaps.
+TWO_RANK_POROSITY_TOL = 0.005
+
+
+@pytest.mark.slow
+@pytest.mark.mpi
+def test_bed_scenes_on_two_ranks_agree_with_one(liggghts, tmp_path):
+    """bed_generation and bed_compression of a 6-agglomerate bed on 1 and on 2 ranks (the
+    decks split the cylinder across ranks: processors * * 1): the same atoms and bonds, the
+    porosity settled and under load within TWO_RANK_POROSITY_TOL."""
+    beds, loads = {}, {}
+    for n in (1, 2):
+        d = tmp_path / f"bed{n}"
+        render("bed_generation", TINY_BED, d)
+        beds[n] = words(run(d, nprocs=n), "BED")
+    for n in (1, 2):
+        d = tmp_path / f"load{n}"
+        render("bed_compression", {"bed": str(tmp_path / "bed1"), **TINY_LOAD}, d)
+        loads[n] = words(run(d, nprocs=n), "BEDLOAD")
+    assert beds[2]["atoms"] == beds[1]["atoms"] and beds[2]["intact"] == beds[1]["intact"]
+    assert beds[2]["porosity"] == pytest.approx(beds[1]["porosity"], abs=TWO_RANK_POROSITY_TOL)
+    assert loads[2]["atoms"] == loads[1]["atoms"]
+    assert loads[2]["porosity"] == pytest.approx(loads[1]["porosity"], abs=TWO_RANK_POROSITY_TOL)
+    assert abs(loads[2]["broken"] - loads[1]["broken"]) <= max(3, 0.1 * loads[1]["broken"])
+
+
+@pytest.mark.slow
 def test_unloaded_bed_has_no_plate_and_stays(small_bed, tmp_path):
     render("bed_compression", {"bed": str(small_bed), "temperature": 35, "load": 0, "ramp_time": 0.003,
                                "steady_window": 0.012, "min_time": 0.0, "max_time": 0.1, "steady_tol": 0.003}, tmp_path)
@@ -222,6 +298,7 @@ def test_unloaded_bed_has_no_plate_and_stays(small_bed, tmp_path):
 
 
 # ------------------------------------------------------------------ effects: lean deck against 'everything on'
+@pytest.mark.slow
 def test_everything_on_deck_costs_more(short_cylinder, tmp_path):
     from spdem.scenes.pipeline import effects_saving
     res = effects_saving(tmp_path, "tensile", repeats=1,

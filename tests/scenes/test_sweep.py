@@ -108,6 +108,7 @@ def test_cli_sweep_dry_run_makes_the_grid(tmp_path):
     assert len(list(tmp_path.glob("*/in.agglomerate"))) == 4
 
 
+@pytest.mark.slow
 def test_bed_sweep_ramps_once_per_temperature_and_branches_every_load(liggghts, tmp_path):
     """A bed_compression sweep from a settled bed: one softening ramp (bed_ramp) per
     temperature, run first; every load of that temperature, load 0 included, starts from
