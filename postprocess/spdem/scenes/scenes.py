@@ -694,6 +694,7 @@ class BedCompression(Scene):
         "restart_time": Param(0.02, "periodic restart files every this (s) for resuming", nonneg=True, unit="s"),
         "dt_follows_factor": Param(True, "after the ramp the time step grows with the softened stiffness (1/sqrt f)", "bool"),
         "dump_final": Param(True, "write the final frame (pictures, Figures 9-10)", "bool"),
+        "dump_every": Param(0, "a frame every this many steps of the loaded phase (movies; 0: none)", "int", nonneg=True),
     }
     defaults_override = {"temperature": 35.0, "restitution": BED_RESTITUTION}
     # the material the bed was made of: taken from the bed unless given (then it must agree)
@@ -768,7 +769,7 @@ class BedCompression(Scene):
             max_checks=max(1, int(math.ceil(v["max_time"] / (check * dt2)))),
             # on an output step too: a resumed run starts where the averages are computed
             restart_every=check * math.ceil(_steps(v["restart_time"], dt2) / check) if v["restart_time"] > 0 else 0,
-            wall_factor=f_t, dump_final=v["dump_final"], inputs=inputs, skin=bctx["skin"], processors="* * 1",
+            wall_factor=f_t, dump_final=v["dump_final"], dump_every=v["dump_every"], inputs=inputs, skin=bctx["skin"], processors="* * 1",
             t_ramp=nramp * dt1, template_n=bctx.get("template_n", bctx.get("nspheres")), nspheres=bctx.get("nspheres"),
         )
         if v["vel_max"] >= ctx["skin"] / (2 * dt2):
