@@ -39,9 +39,15 @@ from .errors import SceneError
 LIGGGHTS = Path(os.environ.get("SPDEM_LIGGGHTS", P.ROOT / "build" / "bin" / "liggghts"))
 
 
-def mpi_prefix(nprocs: int) -> list[str]:
+def mpi_prefix(nprocs: int, launcher: str = "mpirun", srun_mpi: str = "pmix") -> list[str]:
+    """The command that starts ``nprocs`` ranks: ``mpirun`` on this machine, ``srun`` inside a
+    Slurm allocation (executors.py's Slurm tasks; ``srun_mpi`` is its --mpi plugin)."""
     if nprocs <= 1:
         return []
+    if launcher == "srun":
+        return ["srun", f"--mpi={srun_mpi}", "--ntasks", str(nprocs), "--kill-on-bad-exit=1"]
+    if launcher != "mpirun":
+        raise SceneError("launcher", f"unknown launcher {launcher!r} (known: mpirun, srun)")
     extra = ["--allow-run-as-root"] if hasattr(os, "geteuid") and os.geteuid() == 0 else []
     return ["mpirun", "-np", str(nprocs), "--oversubscribe", *extra]
 
@@ -156,7 +162,8 @@ class RunResult:
 
 
 def run_dir(rundir: str | Path, nprocs: int = 1, timeout: float | None = None, force: bool = False,
-            resume: bool = True, binary: Path = LIGGGHTS) -> RunResult:
+            resume: bool = True, binary: Path = LIGGGHTS, launcher: str = "mpirun",
+            srun_mpi: str = "pmix") -> RunResult:
     """Run (or resume) one rendered run directory; never raises for a failing run."""
     rundir = Path(rundir)
     man = manifest(rundir)
@@ -171,7 +178,7 @@ def run_dir(rundir: str | Path, nprocs: int = 1, timeout: float | None = None, f
     if force:   # run again from the start: old restart files must not be resumed
         for f in ("restart.a", "restart.b"):
             (rundir / f).unlink(missing_ok=True)
-    cmd = [*mpi_prefix(nprocs), str(binary), "-in", deck.name]
+    cmd = [*mpi_prefix(nprocs, launcher, srun_mpi), str(binary), "-in", deck.name]
     rs = restart_file(rundir) if (resume and deck_supports_resume(deck)) else None
     resumed = rs is not None and (rundir / "log.liggghts").is_file()
     if resumed:
