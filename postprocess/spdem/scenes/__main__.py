@@ -9,6 +9,8 @@ Examples::
     python -m spdem.scenes run runs/tensile          # run (or resume) a rendered directory
     python -m spdem.scenes sweep bed_compression --out runs/sweep --set bed=runs/bed \\
         --vary temperature=35,37,39 --vary load=0.5,1.4,2.8 --np 1 --jobs 2
+    python -m spdem.scenes sweep ... --np 16 --executor slurm --partition batch --time-limit 2:00:00
+    python -m spdem.scenes sweep --status runs/sweep # pending, running, done, failed per point
     python -m spdem.scenes templates --scale reduced # (re)make templates/agglomerates/
     python -m spdem.scenes effects --out runs/effects   # saving against an 'everything on' deck
 
@@ -96,7 +98,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     from .runner import run_dir, run_many, summary
     dirs = [Path(d) for d in args.rundirs]
     if len(dirs) == 1:
-        res = [run_dir(dirs[0], nprocs=args.np, timeout=args.timeout, force=args.force)]
+        res = [run_dir(dirs[0], nprocs=args.np, timeout=args.timeout, force=args.force, launcher=args.launcher,
+                       srun_mpi=args.srun_mpi)]
+    elif args.launcher != "mpirun":
+        raise SceneError("launcher", f"--launcher {args.launcher} runs one directory (one Slurm task), got {len(dirs)}")
     else:
         res = run_many(dirs, nprocs=args.np, jobs=args.jobs, timeout=args.timeout)
     print(summary(res))
@@ -105,11 +110,19 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 def cmd_sweep(args: argparse.Namespace) -> int:
     from .runner import render_stages, run_many, summary
+    if args.status:
+        from .executors import format_status, status
+        print(format_status(Path(args.status), status(Path(args.status))))
+        return 0
+    if not args.scene or not args.out:
+        raise SceneError("sweep", "give a scene and --out (or --status DIR for the state of a sweep)")
     base = _pairs(args.set, "set")
     vary = _parse_vary_values(args.scene, _vary(args.vary))
     stages = render_stages(args.scene, base, vary, Path(args.out))
     print(f"{sum(len(s) for s in stages)} run directories under {args.out}"
           + (f" in {len(stages)} stages (softening ramps first, then the loads branching from them)" if len(stages) > 1 else ""))
+    if args.executor != "local":
+        return _sweep_on(args, stages)
     if args.dry_run:
         for st in stages:
             for d in st:
@@ -121,6 +134,32 @@ def cmd_sweep(args: argparse.Namespace) -> int:
                         desc=f"{args.scene} sweep" + (f" (stage {k + 1}/{len(stages)})" if len(stages) > 1 else ""))
         if any(not r.ok for r in res):
             break
+    print(summary(res))
+    return 0 if all(r.ok for r in res) else 1
+
+
+def _sweep_on(args: argparse.Namespace, stages: list[list[Path]]) -> int:
+    """A sweep through a batch scheduler (executors.py, slurm.py): submit, or submit and wait."""
+    from .executors import make_executor
+    from .runner import is_done, summary
+    ex = make_executor(args, job_name=f"spdem-{Path(args.out).resolve().name}")
+    names = ["softening ramps", "loads"] if len(stages) > 1 else None
+    if args.dry_run:
+        scripts = ex.write_scripts(stages, Path(args.out), nprocs=args.np, timeout=args.timeout, names=names)
+        print("scripts (not submitted): " + ", ".join(str(p) for p in scripts))
+        return 0
+    done_before = [d for st in stages for d in st if is_done(d)]
+    subs = ex.submit(stages, Path(args.out), nprocs=args.np, timeout=args.timeout, names=names)
+    for s in subs:
+        print(f"stage {s['stage']}: {len(s['tasks'])} of {len(s['dirs'])} points submitted as job array {s['job_id']}"
+              + (f" (starts after job {', '.join(s['after'])} finished)" if s["after"] else "") + f": {s['script']}")
+    if not subs:
+        print("nothing submitted: every point has finished or is queued already")
+    if not args.wait:
+        print(f"follow with: python -m spdem.scenes sweep --status {args.out}")
+        return 0
+    ex.wait(subs)
+    res = ex.results([d for st in stages for d in st], done_before)
     print(summary(res))
     return 0 if all(r.ok for r in res) else 1
 
@@ -143,8 +182,11 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
     from .calibrate import calibrate
     out = Path(args.out or f"results/calibrate/{args.set_out}")
     enqueue = json.loads(Path(args.enqueue).read_text()) if args.enqueue else None
+    from .executors import make_executor
+    executor = make_executor(args, job_name=f"spdem-calibrate-{args.set_out}") if args.executor != "local" else None
     s = calibrate(args.set_out, args.resolution, args.trials, out, jobs=args.jobs, seed=args.seed,
-                  bed=not args.no_bed, envelope=args.envelope, progress=not args.no_progress, enqueue=enqueue)
+                  bed=not args.no_bed, envelope=args.envelope, progress=not args.no_progress, enqueue=enqueue,
+                  executor=executor)
     print(f"set {s['set']}: best trial {s['best_trial']} of {s['trials']}, score {s['score']:.3g}; "
           f"table {out / 'trials.md'}, plot {out / 'trials.png'}")
     return 0
@@ -201,17 +243,23 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--jobs", type=int, default=1, help="runs at the same time")
     p.add_argument("--timeout", type=float, default=None)
     p.add_argument("--force", action="store_true", help="run again even if finished")
+    p.add_argument("--launcher", default="mpirun", choices=("mpirun", "srun"),
+                   help="what starts the ranks: mpirun (default) or srun (inside a Slurm allocation)")
+    p.add_argument("--srun-mpi", default="pmix", metavar="TYPE", help="with --launcher srun: srun --mpi=TYPE")
     p.set_defaults(func=cmd_run)
 
     p = sub.add_parser("sweep", help="one run directory per combination; run them (resumable)")
-    p.add_argument("scene")
-    p.add_argument("--out", required=True, help="folder of the run directories")
+    p.add_argument("scene", nargs="?")
+    p.add_argument("--out", help="folder of the run directories")
     p.add_argument("--set", "-s", action="append", metavar="NAME=VALUE", help="fixed parameter (repeatable)")
     p.add_argument("--vary", "-v", action="append", metavar="NAME=V1,V2,...", help="varied parameter (repeatable: a grid)")
     p.add_argument("--np", type=int, default=1, help="MPI ranks per run")
     p.add_argument("--jobs", type=int, default=1, help="runs at the same time")
     p.add_argument("--timeout", type=float, default=None, help="seconds per run")
-    p.add_argument("--dry-run", action="store_true", help="render only")
+    p.add_argument("--dry-run", action="store_true", help="render only (--executor slurm: and write the scripts)")
+    p.add_argument("--status", metavar="DIR", help="show the state of every point of the sweep in DIR and exit")
+    from .executors import add_arguments
+    add_arguments(p)
     p.set_defaults(func=cmd_sweep)
 
     p = sub.add_parser("templates", help="make the agglomerate templates (sphere 5.5 mm, 7.5 mm, cylinder) for a scale")
@@ -241,6 +289,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--enqueue", default=None, help="JSON file: a list of trial parameter dicts to try first "
                                                    "(names as in trials.csv, e.g. kn_factor, strength_weibull)")
+    add_arguments(p)
     p.set_defaults(func=cmd_calibrate)
 
     p = sub.add_parser("effects", help="wall-time ratio of a scene's deck against its 'everything on' deck")

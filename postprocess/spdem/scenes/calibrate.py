@@ -148,22 +148,31 @@ SPECIMEN_SETTINGS = {
 
 
 def measure_specimens(tdir: Path, values: dict[str, Any], templates: dict[str, Path], nprocs: int = 1,
-                      timeout: float | None = 3600) -> dict[str, float | None]:
+                      timeout: float | None = 3600, executor: Any = None) -> dict[str, float | None]:
     """Render and run the tensile test and the compression with ``values``; their numbers
-    (``specimen_numbers``); the frames are deleted afterwards (the tables stay)."""
+    (``specimen_numbers``); the frames are deleted afterwards (the tables stay).
+    ``executor`` (executors.py, e.g. Slurm): both specimens as one batch through it;
+    None: one after the other here."""
     from .render import render
     from .runner import run_dir
 
     tdir.mkdir(parents=True, exist_ok=True)
     from spdem.targets import PAPER
     shape = {"tensile": template_key("cylinder", PAPER.tensile_radius), "compression": template_key("sphere", PAPER.compression_radius)}
+    batch = []
     for scene in ("tensile", "compression"):
         d = tdir / scene
         if not (d / "done.json").is_file():
             render(scene, {**values, **SPECIMEN_SETTINGS[scene], "template": str(templates[shape[scene]])}, d)
+            if executor is not None:
+                batch.append(d)
+                continue
             r = run_dir(d, nprocs=nprocs, timeout=timeout, force=True)
             if not r.ok:
                 raise RuntimeError(f"{scene} failed: {r.message}")
+    for r in (executor.run_batch(batch, nprocs=nprocs, timeout=timeout, force=True) if batch else []):
+        if not r.ok:
+            raise RuntimeError(f"{r.rundir.name} failed: {r.message}")
     out = specimen_numbers(tdir)
     for scene in ("tensile", "compression"):        # keep tables, drop frames
         for f in (tdir / scene).glob("dump.*"):
@@ -336,8 +345,10 @@ def _pareto(x: np.ndarray, y: np.ndarray) -> np.ndarray:
 def calibrate(set_out: str, resolution: float, trials: int, out: Path, jobs: int = 1, seed: int = 1,
               bed: bool = True, envelope: float | None = None, sets_dir: Path = SETS_DIR,
               progress: bool = True, timeout: float | None = 3600,
-              enqueue: list[dict[str, float]] | None = None) -> dict[str, Any]:
-    """Both stages (module notes); returns the summary written to ``out/calibration.json``."""
+              enqueue: list[dict[str, float]] | None = None, executor: Any = None) -> dict[str, Any]:
+    """Both stages (module notes); returns the summary written to ``out/calibration.json``.
+    ``executor`` (executors.py): where each trial's two specimens run (None: here); the
+    bed stage's few runs always run here."""
     import optuna
 
     out = Path(out)
@@ -389,7 +400,8 @@ def calibrate(set_out: str, resolution: float, trials: int, out: Path, jobs: int
         values = {**fixed, **trial_values(dims, suggest, mat)}
         t0 = time.time()
         try:
-            numbers = measure_specimens(out / "trials" / f"{trial.number:04d}", values, templates, timeout=timeout)
+            numbers = measure_specimens(out / "trials" / f"{trial.number:04d}", values, templates, timeout=timeout,
+                                        executor=executor)
         except Exception as exc:  # noqa: BLE001 - a run or its analysis failed: a bad region, scored so
             trial.set_user_attr("values", {k: v for k, v in values.items() if k not in sv})
             trial.set_user_attr("failure", f"{type(exc).__name__}: {exc}"[:500])

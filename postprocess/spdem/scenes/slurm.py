@@ -1,0 +1,330 @@
+"""Sweeps on a Slurm cluster: one job array per stage, one array task per run directory.
+
+Written beside the run directories (OUT is the sweep's folder)::
+
+    OUT/slurm/stage1.sbatch          the stage's array script: it lists every run directory
+                                     of the stage, task i runs the i-th; plain sbatch, so a
+                                     user can read it and resubmit it by hand
+                                     (``sbatch --array=0-5 OUT/slurm/stage1.sbatch``)
+    OUT/slurm/logs/stage1_<job>_<task>.out   each task's output
+    OUT/slurm/jobs.json              every submission: stage, job id, its run directories,
+                                     the tasks submitted (read by ``sweep --status``)
+
+Each task runs ``python -m spdem.scenes run DIR --np N --launcher srun`` in its
+allocation, so the contract of a point is the local one (``runner.run_dir``): a finished
+point (done.json) is skipped, an interrupted, timed-out or pre-empted one resumes from its
+newest restart file, a failed one writes failed.json (exit code, last ERROR line) and the
+task exits 1 without touching the other tasks; ``srun`` starts the MPI ranks instead of
+``mpirun``.
+
+Stages (``runner.render_stages``): stage k+1's array is submitted at once with
+``--dependency=afterok:<stage k's job>`` and ``--kill-on-invalid-dep=yes``: it starts when
+every task of stage k has finished; if one failed, Slurm cancels the dependent array (the
+local sweep also stops after a failed stage) and submitting again retries.
+
+Submitting again (the same sweep command) submits only the points that are neither
+finished nor still queued or running; tasks are submitted with ``--requeue``, so a task
+pre-empted or hit by a node failure is started again by Slurm and resumes.
+"""
+
+from __future__ import annotations
+
+import getpass
+import json
+import os
+import shlex
+import shutil
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Iterable
+
+from . import runner
+from .errors import SceneError
+from .runner import RunResult
+
+INSTALL_HINT = ("run it on a Slurm login node, or install the Slurm client "
+                "(Debian/Ubuntu: apt-get install slurm-client; the test suite installs slurm-wlm and munge)")
+ACTIVE = ("PENDING", "CONFIGURING", "RUNNING", "COMPLETING", "REQUEUED", "REQUEUE_FED", "REQUEUE_HOLD",
+          "RESIZING", "SUSPENDED", "STOPPED", "SIGNALING", "STAGE_OUT")
+
+
+@dataclass
+class SlurmOptions:
+    """What goes into the ``#SBATCH`` lines and how a task starts its ranks."""
+    partition: str | None = None
+    nodes: int = 1
+    time_limit: str | None = None          # sbatch --time: minutes, MM:SS, HH:MM:SS or D-HH:MM:SS
+    account: str | None = None
+    extra: list[str] = field(default_factory=list)   # more sbatch options, e.g. "--qos=short"
+    max_running: int | None = None         # array throttle: at most this many tasks at once
+    launcher: str = "srun"                 # srun (direct launch) or mpirun inside the allocation
+    srun_mpi: str = "pmix"                 # srun --mpi=...
+    poll: float = 10.0                     # seconds between squeue calls while waiting
+    job_name: str = "spdem"
+
+
+def require(command: str = "sbatch") -> str:
+    path = shutil.which(command)
+    if not path:
+        raise SceneError("executor", f"--executor slurm needs '{command}' on PATH and it is not there: {INSTALL_HINT}")
+    return path
+
+
+def _slurm(cmd: list[str], what: str) -> str:
+    require(cmd[0])
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        msg = (r.stderr or r.stdout).strip().splitlines()
+        raise SceneError("executor", f"{what} failed (exit {r.returncode}): {msg[-1] if msg else ' '.join(cmd)}")
+    return r.stdout
+
+
+def array_spec(tasks: Iterable[int], max_running: int | None = None) -> str:
+    """``[0, 1, 2, 5]`` -> ``0-2,5`` (and ``%N`` for a throttle)."""
+    tasks = sorted(set(tasks))
+    parts: list[str] = []
+    i = 0
+    while i < len(tasks):
+        j = i
+        while j + 1 < len(tasks) and tasks[j + 1] == tasks[j] + 1:
+            j += 1
+        parts.append(str(tasks[i]) if i == j else f"{tasks[i]}-{tasks[j]}")
+        i = j + 1
+    return ",".join(parts) + (f"%{max_running}" if max_running else "")
+
+
+def _check(opts: SlurmOptions, nprocs: int) -> None:
+    if nprocs < 1:
+        raise SceneError("np", f"ranks per run must be at least 1, got {nprocs}")
+    if opts.nodes < 1 or opts.nodes > nprocs:
+        raise SceneError("nodes", f"nodes per run must be between 1 and --np ({nprocs}), got {opts.nodes}")
+    if opts.max_running is not None and opts.max_running < 1:
+        raise SceneError("max-running", f"must be at least 1, got {opts.max_running}")
+    if opts.launcher not in ("srun", "mpirun"):
+        raise SceneError("launcher", f"unknown launcher {opts.launcher!r} (known: srun, mpirun)")
+    for line in opts.extra:
+        if not line.strip().lstrip("#").strip().removeprefix("SBATCH").strip().startswith("-"):
+            raise SceneError("sbatch-line", f"expected an sbatch option such as --qos=short, got {line!r}")
+
+
+def script_text(stage: int, nstages: int, dirs: list[Path], opts: SlurmOptions, nprocs: int,
+                timeout: float | None, force: bool, logs: Path, what: str = "") -> str:
+    """The array script of one stage: task i runs ``dirs[i]``."""
+    q = shlex.quote
+    pkg = Path(runner.__file__).resolve().parents[2]          # the folder that holds spdem/
+    run = [sys.executable, "-m", "spdem.scenes", "run", '"$dir"', "--np", str(nprocs),
+           "--launcher", opts.launcher, "--srun-mpi", opts.srun_mpi]
+    if timeout:
+        run += ["--timeout", f"{timeout:g}"]
+    if force:
+        run += ["--force"]
+    name = f"stage{stage}"
+    lines = [
+        "#!/bin/bash",
+        f"# spdem: stage {stage} of {nstages}{' (' + what + ')' if what else ''}: a Slurm job array, task i runs the i-th",
+        "# run directory below. Written by 'python -m spdem.scenes sweep --executor slurm', which submits",
+        "# only the points not finished. By hand (finished points are skipped, interrupted ones resume):",
+        f"#   sbatch --array={array_spec(range(len(dirs)))} {q(str(logs.parent / (name + '.sbatch')))}",
+        f"#SBATCH --job-name={opts.job_name}-{name}",
+        f"#SBATCH --array={array_spec(range(len(dirs)), opts.max_running)}",
+        f"#SBATCH --ntasks={nprocs}",
+        f"#SBATCH --nodes={opts.nodes}",
+    ]
+    if opts.partition:
+        lines.append(f"#SBATCH --partition={opts.partition}")
+    if opts.time_limit:
+        lines.append(f"#SBATCH --time={opts.time_limit}")
+    if opts.account:
+        lines.append(f"#SBATCH --account={opts.account}")
+    lines += [
+        f"#SBATCH --output={logs / (name + '_%A_%a.out')}",
+        "#SBATCH --open-mode=append",
+        "#SBATCH --requeue",
+    ]
+    for line in opts.extra:
+        lines.append("#SBATCH " + line.strip().lstrip("#").strip().removeprefix("SBATCH").strip())
+    lines += [
+        "set -eu",
+        "dirs=(",
+        *[f"  {q(str(Path(d).resolve()))}" for d in dirs],
+        ")",
+        'dir=${dirs[$SLURM_ARRAY_TASK_ID]}',
+        f"export PYTHONPATH={q(str(pkg))}${{PYTHONPATH:+:$PYTHONPATH}}",
+        f"export SPDEM_LIGGGHTS={q(str(Path(runner.LIGGGHTS).resolve()))}",
+        'cd "$dir"',
+        'echo "[spdem] $(date +%FT%T) job ${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID} on $(hostname): $dir'
+        ' (restart count ${SLURM_RESTART_COUNT:-0})"',
+        "exec " + " ".join(x if x == '"$dir"' else q(x) for x in run),
+        "",
+    ]
+    return "\n".join(lines)
+
+
+# ----------------------------------------------------------------------------- the queue
+def queue(job_ids: Iterable[str]) -> dict[tuple[str, int], tuple[str, str, str]]:
+    """(array job id, task) -> (state, reason, elapsed) of every queued or running task of the
+    given array jobs (squeue; finished tasks are not listed)."""
+    ids = {str(j) for j in job_ids}
+    if not ids:
+        return {}
+    out = _slurm(["squeue", "-h", "-r", "-u", getpass.getuser(), "-o", "%F|%K|%T|%r|%M"], "squeue")
+    found: dict[tuple[str, int], tuple[str, str, str]] = {}
+    for line in out.splitlines():
+        parts = line.strip().split("|")
+        if len(parts) == 5 and parts[0] in ids and parts[1].isdigit():
+            found[(parts[0], int(parts[1]))] = (parts[2], parts[3], parts[4])
+    return found
+
+
+def accounting(job_ids: Iterable[str]) -> dict[tuple[str, int], str]:
+    """(array job id, task) -> final state (CANCELLED, TIMEOUT, PREEMPTED, ...) from sacct, or
+    nothing where the cluster keeps no accounting."""
+    ids = sorted({str(j) for j in job_ids})
+    if not ids or not shutil.which("sacct"):
+        return {}
+    r = subprocess.run(["sacct", "-n", "-P", "-X", "-j", ",".join(ids), "-o", "JobID,State"],
+                       capture_output=True, text=True)
+    found: dict[tuple[str, int], str] = {}
+    if r.returncode != 0:
+        return found
+    for line in r.stdout.splitlines():
+        jid, _, state = line.partition("|")
+        job, _, task = jid.partition("_")
+        if task.isdigit():
+            found[(job, int(task))] = state.split()[0] if state else ""
+    return found
+
+
+def jobs_file(out: Path) -> Path:
+    return Path(out) / "slurm" / "jobs.json"
+
+
+def load_jobs(out: Path) -> list[dict]:
+    p = jobs_file(out)
+    return json.loads(p.read_text()) if p.is_file() else []
+
+
+def latest_tasks(subs: list[dict]) -> dict[str, tuple[str, int]]:
+    """Run directory -> (job id, task) of its latest submission."""
+    where: dict[str, tuple[str, int]] = {}
+    for s in subs:
+        for t in s["tasks"]:
+            where[s["dirs"][t]] = (s["job_id"], t)
+    return where
+
+
+# ----------------------------------------------------------------------------- the executor
+class SlurmExecutor:
+    """Submits stages of run directories as Slurm job arrays (module notes)."""
+
+    name = "slurm"
+
+    def __init__(self, opts: SlurmOptions | None = None) -> None:
+        self.opts = opts or SlurmOptions()
+
+    def write_scripts(self, stages: list[list[Path]], out: Path, nprocs: int = 1, timeout: float | None = None,
+                      force: bool = False, names: list[str] | None = None) -> list[Path]:
+        """OUT/slurm/stage<k>.sbatch for every stage (not submitted)."""
+        _check(self.opts, nprocs)
+        out = Path(out).resolve()
+        logs = out / "slurm" / "logs"
+        logs.mkdir(parents=True, exist_ok=True)
+        scripts = []
+        for k, stage in enumerate(stages, start=1):
+            script = out / "slurm" / f"stage{k}.sbatch"
+            script.write_text(script_text(k, len(stages), list(stage), self.opts, nprocs, timeout, force, logs,
+                                          names[k - 1] if names else ""))
+            script.chmod(0o755)
+            scripts.append(script)
+        return scripts
+
+    def submit(self, stages: list[list[Path]], out: Path, nprocs: int = 1, timeout: float | None = None,
+               force: bool = False, names: list[str] | None = None) -> list[dict]:
+        """Write OUT/slurm/stage<k>.sbatch and submit each stage's unfinished points that are
+        not queued already; returns this call's submissions (also appended to jobs.json)."""
+        require("sbatch")
+        out = Path(out).resolve()
+        scripts = self.write_scripts(stages, out, nprocs, timeout, force, names)
+        earlier = load_jobs(out)
+        where = latest_tasks(earlier)
+        active = queue({j for j, _ in where.values()}) if where else {}
+        subs: list[dict] = []
+        after: list[str] = []            # job ids the next stage waits for
+        for k, (stage, script) in enumerate(zip(stages, scripts), start=1):
+            dirs = [str(Path(d).resolve()) for d in stage]
+            if not dirs:
+                continue
+            queued = {d for d in dirs if d in where and where[d] in active}
+            todo = [i for i, d in enumerate(dirs) if (force or not runner.is_done(Path(d))) and d not in queued]
+            waits = sorted({where[d][0] for d in queued})
+            if todo:
+                cmd = ["sbatch", "--parsable", f"--array={array_spec(todo, self.opts.max_running)}"]
+                deps = sorted(set(after))
+                if deps:
+                    cmd += [f"--dependency=afterok:{':'.join(deps)}", "--kill-on-invalid-dep=yes"]
+                job = _slurm([*cmd, str(script)], f"sbatch {script}").strip().split(";")[0]
+                sub = dict(stage=k, job_id=job, script=str(script), dirs=dirs, tasks=todo,
+                           submitted=time.strftime("%Y-%m-%dT%H:%M:%S"), after=deps, nprocs=nprocs)
+                subs.append(sub)
+                waits.append(job)
+            after = waits                # nothing to run or wait for: the next stage starts at once
+        if subs:
+            p = jobs_file(out)
+            p.write_text(json.dumps(earlier + subs, indent=1) + "\n")
+        return subs
+
+    def wait(self, subs: list[dict], progress: bool = True) -> None:
+        """Return when no task of these submissions is queued or running any more."""
+        ids = {s["job_id"] for s in subs}
+        last = ""
+        while ids:
+            active = queue(ids)
+            if not active:
+                return
+            running = sum(1 for st, _, _ in active.values() if st in ("RUNNING", "COMPLETING"))
+            line = f"slurm: {len(active)} tasks queued or running ({running} running)"
+            if progress and line != last:
+                print(line, file=sys.stderr, flush=True)
+                last = line
+            time.sleep(self.opts.poll)
+
+    def results(self, dirs: Iterable[Path], skipped: Iterable[Path] = ()) -> list[RunResult]:
+        """RunResults from the points' state files (after ``wait``)."""
+        skipped = {str(Path(d).resolve()) for d in skipped}
+        res = []
+        for d in dirs:
+            d = Path(d)
+            if runner.is_done(d):
+                info = json.loads((d / "done.json").read_text())
+                res.append(RunResult(d, 0, float(info.get("wall_time", 0.0)), skipped=str(d.resolve()) in skipped,
+                                     resumed=bool(info.get("resumed")), loop_time=float(info.get("loop_time", 0.0))))
+            elif (d / "failed.json").is_file():
+                info = json.loads((d / "failed.json").read_text())
+                res.append(RunResult(d, int(info.get("rc", 1)), float(info.get("wall_time", 0.0)),
+                                     message=str(info.get("message", ""))))
+            else:
+                res.append(RunResult(d, -1, 0.0, message="did not finish (cancelled, timed out, or its stage's "
+                                                         "dependency failed): submit again to resume"))
+        return res
+
+    def run_stages(self, stages: list[list[Path]], out: Path, nprocs: int = 1, timeout: float | None = None,
+                   progress: bool = True) -> list[RunResult]:
+        """Submit, wait, collect: the blocking form (``sweep --wait``)."""
+        done_before = [d for st in stages for d in st if runner.is_done(d)]
+        subs = self.submit(stages, out, nprocs, timeout)
+        self.wait(subs, progress)
+        return self.results([d for st in stages for d in st], done_before)
+
+    def run_batch(self, dirs: list[Path], nprocs: int = 1, timeout: float | None = None,
+                  force: bool = False) -> list[RunResult]:
+        """One array of ``dirs`` (e.g. one calibration trial's specimens), waited for; the
+        scripts go to the folder holding the directories (its slurm/)."""
+        out = Path(os.path.commonpath([str(Path(d).resolve()) for d in dirs]))
+        if len(dirs) == 1:
+            out = out.parent
+        subs = self.submit([list(dirs)], out, nprocs, timeout, force=force)
+        self.wait(subs, progress=False)
+        return self.results(dirs)
