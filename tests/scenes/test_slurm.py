@@ -1,0 +1,139 @@
+"""Sweeps through a real Slurm: the same sweep command submits job arrays, one per stage.
+
+A single-node Slurm (munged, slurmctld, slurmd; tests/slurm_cluster.py) runs on this
+machine for the module. A two-stage sweep of a tiny bed (softening ramps at 35 and 39 C,
+then loads 0.5 and 2 kPa from each, 2 ranks per run under srun) is submitted; one load task
+is cancelled with scancel once it has written a restart file; the sweep command submitted
+again runs only that point, which resumes. Every point must then give what the local
+executor gives: the points that ran through exactly so (same ranks, same numbers to the
+last digit), the resumed one exactly what a local resume from the same restart file gives
+(a LIGGGHTS restart is not bit-identical to running on, so against the uninterrupted run
+only its porosity is compared, within 0.005).
+"""
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from slurm_cluster import PARTITION, LocalSlurm, missing_commands
+from spdem.scenes import render
+from spdem.scenes.runner import restart_file, run_dir
+
+QUICK = {"ramp_time": 0.002, "steady_window": 0.008, "min_time": 0.004, "max_time": 0.02, "steady_tol": 0.01,
+         "restart_time": 0.002, "dump_final": 0}
+VARY = ["--vary", "temperature=35,39", "--vary", "load=0.5,2"]
+VICTIM = "temperature35_load2"
+
+
+@pytest.fixture(scope="module")
+def slurm(tmp_path_factory):
+    missing = missing_commands()
+    if missing:
+        pytest.skip(f"Slurm is not installed here (no {', '.join(missing)}): 'make test' installs slurm-wlm and "
+                    "munge with apt-get when run as root (scripts/ensure-debian-packages.sh slurm-wlm munge)")
+    if not hasattr(os, "geteuid") or os.geteuid() != 0:
+        pytest.skip("a local slurmd needs root (it starts the jobs as their user)")
+    with LocalSlurm(tmp_path_factory.mktemp("slurm")) as cluster:
+        yield cluster
+
+
+def sweep(*args: str, timeout: float = 900) -> subprocess.CompletedProcess:
+    r = subprocess.run([sys.executable, "-m", "spdem.scenes", "sweep", *args], capture_output=True, text=True,
+                       timeout=timeout)
+    return r
+
+
+def sweep_args(bed: Path, out: Path) -> list[str]:
+    sets = [x for k, v in {"bed": str(bed), **QUICK}.items() for x in ("--set", f"{k}={v}")]
+    return ["bed_compression", "--out", str(out), *sets, *VARY, "--np", "2"]
+
+
+def result_line(d: Path) -> str:
+    """The run's result: the last BEDLOAD (load) or SOFTENED (ramp) line of run.out."""
+    lines = [ln for ln in (d / "run.out").read_text().splitlines() if ln.startswith(("BEDLOAD", "SOFTENED"))]
+    assert lines, f"no result line in {d / 'run.out'}"
+    return lines[-1]
+
+
+def porosity(line: str) -> float:
+    w = line.split()
+    return float(w[w.index("porosity") + 1])
+
+
+def wait_for(ok, timeout: float, what: str, cluster: LocalSlurm) -> None:
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        if ok():
+            return
+        time.sleep(0.2)
+    pytest.fail(f"{what} within {timeout:g} s\n{cluster.logs()}")
+
+
+@pytest.mark.mpi
+def test_slurm_sweep_matches_local_and_resumes_a_cancelled_task(liggghts, slurm, tmp_path):
+    from spdem.scenes.slurm import load_jobs, queue
+
+    bed = render("bed_generation", {"n_agg": 6, "cyl_radius": 0.012, "cyl_height": 0.06, "check_time": 0.002,
+                                    "max_time": 0.03, "restart_time": 0.0}, tmp_path / "bed").parent
+    assert run_dir(bed).ok
+    local, out = tmp_path / "local", tmp_path / "slurm"
+    r = sweep(*sweep_args(bed, local))
+    assert r.returncode == 0, r.stdout + r.stderr
+
+    # submit: two arrays, the loads after the ramps
+    r = sweep(*sweep_args(bed, out), "--executor", "slurm", "--partition", PARTITION, "--time-limit", "10",
+              "--poll", "1")
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "stage 1: 2 of 2 points submitted" in r.stdout and "stage 2: 4 of 4 points submitted" in r.stdout, r.stdout
+    script = (out / "slurm" / "stage2.sbatch").read_text()
+    assert "#SBATCH --ntasks=2" in script and "#SBATCH --requeue" in script and "--launcher srun" in script
+    subs = load_jobs(out)
+    stage1 = next(s for s in subs if s["stage"] == 1)
+    stage2 = next(s for s in subs if s["stage"] == 2)
+    assert stage2["after"] == [stage1["job_id"]]
+
+    # cancel one load task once it has written a restart file
+    victim = out / VICTIM
+    task = (stage2["job_id"], stage2["dirs"].index(str(victim.resolve())))
+    wait_for(lambda: restart_file(victim) is not None and queue([task[0]]).get(task, ("",))[0] == "RUNNING",
+             600, f"{VICTIM} did not write a restart file while running", slurm)
+    subprocess.run(["scancel", f"{task[0]}_{task[1]}"], check=True)
+    ids = [stage1["job_id"], stage2["job_id"]]
+    wait_for(lambda: not queue(ids), 600, "the other tasks did not finish", slurm)
+
+    r = sweep("--status", str(out))
+    assert r.returncode == 0, r.stderr
+    lines = {ln.split()[0]: ln for ln in r.stdout.splitlines()[1:]}
+    assert "6 points: 5 done, 0 running, 1 pending, 0 failed" in r.stdout, r.stdout
+    assert "pending" in lines[VICTIM] and "interrupted: resumes from restart." in lines[VICTIM], r.stdout
+    assert not (victim / "done.json").exists()
+    # the same interrupted state resumed by the local executor, for the comparison below
+    copy = local / (VICTIM + "_resumed")
+    shutil.copytree(victim, copy)
+    assert run_dir(copy, nprocs=2).resumed
+
+    # the same command again: only the cancelled point is submitted, and it resumes
+    r = sweep(*sweep_args(bed, out), "--executor", "slurm", "--partition", PARTITION, "--time-limit", "10",
+              "--poll", "1", "--wait")
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "stage 2: 1 of 4 points submitted" in r.stdout and "stage 1:" not in r.stdout, r.stdout
+    assert f"{VICTIM}: ok resumed" in r.stdout and "6 runs, 0 failed" in r.stdout, r.stdout
+    r = sweep("--status", str(out))
+    assert "6 points: 6 done, 0 running, 0 pending, 0 failed" in r.stdout, r.stdout
+
+    for d in sorted(p for p in out.iterdir() if (p / "manifest.json").is_file()):
+        done = json.loads((d / "done.json").read_text())
+        assert done["command"].startswith("srun --mpi=pmix --ntasks 2"), done["command"]
+        if d.name == VICTIM:
+            assert done["resumed"] and (d / "log.resume1.liggghts").is_file()
+            assert result_line(d) == result_line(copy)
+            assert porosity(result_line(d)) == pytest.approx(porosity(result_line(local / d.name)), abs=0.005)
+        else:
+            assert result_line(d) == result_line(local / d.name), d.name
