@@ -13,7 +13,7 @@ PLUGIN_FILES := $(wildcard plugin/*.h plugin/*.cpp)
 BUILD_INPUTS := $(PLUGIN_FILES) $(wildcard patches/*.patch) build-config/Makefile.subparticle \
                 build-config/style_contact_model.whitelist scripts/build-liggghts.sh
 
-.PHONY: all liggghts venv test test-fast demo decks validate bench clean
+.PHONY: all liggghts venv test test-fast test-packages demo decks validate bench clean
 
 all: liggghts venv
 
@@ -26,11 +26,17 @@ venv: .venv/.installed
 	bash scripts/make-venv.sh
 	touch $@
 
-test: liggghts venv
+test: liggghts venv test-packages
 	$(PY) -m pytest tests -q -ra
 
-test-fast: liggghts venv
+test-fast: liggghts venv test-packages
 	$(PY) -m pytest tests -q -ra -m "not slow"
+
+# Debian packages only the suite needs: Slurm and munge for the single-node cluster of
+# tests/scenes/test_slurm.py (which skips, saying why, where they cannot be installed)
+test-packages:
+	@bash scripts/ensure-debian-packages.sh slurm-wlm munge || \
+	  echo "[test] slurm-wlm and munge could not be installed: tests/scenes/test_slurm.py will skip"
 
 decks: venv
 	$(PY) -m spdem.scenes.render_defaults

@@ -137,3 +137,37 @@ def test_slurm_sweep_matches_local_and_resumes_a_cancelled_task(liggghts, slurm,
             assert porosity(result_line(d)) == pytest.approx(porosity(result_line(local / d.name)), abs=0.005)
         else:
             assert result_line(d) == result_line(local / d.name), d.name
+
+
+# ----------------------------------------------------------------------------- without a cluster
+def test_array_spec_compresses_the_task_list():
+    from spdem.scenes.slurm import array_spec
+    assert array_spec([0, 1, 2, 5, 7, 8]) == "0-2,5,7-8"
+    assert array_spec([3], max_running=2) == "3%2"
+
+
+def test_executor_slurm_without_sbatch_is_a_one_line_error(tmp_path):
+    env = dict(os.environ, PATH=str(tmp_path / "empty"))
+    r = subprocess.run([sys.executable, "-m", "spdem.scenes", "sweep", "agglomerate", "--out", str(tmp_path / "s"),
+                        "--vary", "seed=1,2", "--executor", "slurm"], capture_output=True, text=True, env=env)
+    assert r.returncode == 2
+    assert r.stderr.startswith("spdem.scenes: error: parameter 'executor': --executor slurm needs 'sbatch' on PATH")
+    assert "apt-get install slurm-client" in r.stderr and len(r.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "s").exists(), "nothing rendered before the check"
+
+
+def test_dry_run_writes_readable_array_scripts_and_status_shows_pending(tmp_path):
+    r = sweep("agglomerate", "--out", str(tmp_path), "--vary", "seed=1,2,3", "--np", "4", "--nodes", "2",
+              "--executor", "slurm", "--dry-run", "--partition", "short", "--time-limit", "30", "--account", "dem",
+              "--sbatch-line=--qos=quick", "--max-running", "2")
+    assert r.returncode == 0, r.stderr
+    script = (tmp_path / "slurm" / "stage1.sbatch").read_text()
+    for line in ("#SBATCH --array=0-2%2", "#SBATCH --ntasks=4", "#SBATCH --nodes=2", "#SBATCH --partition=short",
+                 "#SBATCH --time=30", "#SBATCH --account=dem", "#SBATCH --qos=quick", "#SBATCH --requeue",
+                 "--launcher srun --srun-mpi pmix", "cd \"$dir\""):
+        assert line in script, line
+    assert script.count(str(tmp_path.resolve())) >= 3
+    r = sweep("--status", str(tmp_path))
+    assert r.returncode == 0, r.stderr
+    assert "3 points: 0 done, 0 running, 3 pending, 0 failed" in r.stdout, r.stdout
+    assert r.stdout.count("not started") == 3

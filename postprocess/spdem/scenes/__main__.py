@@ -118,11 +118,16 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         raise SceneError("sweep", "give a scene and --out (or --status DIR for the state of a sweep)")
     base = _pairs(args.set, "set")
     vary = _parse_vary_values(args.scene, _vary(args.vary))
+    ex = None
+    if args.executor != "local":       # options and sbatch checked before anything is rendered
+        from .executors import make_executor
+        ex = make_executor(args, job_name=f"spdem-{Path(args.out).resolve().name}")
+        ex.check(args.np, submit=not args.dry_run)
     stages = render_stages(args.scene, base, vary, Path(args.out))
     print(f"{sum(len(s) for s in stages)} run directories under {args.out}"
           + (f" in {len(stages)} stages (softening ramps first, then the loads branching from them)" if len(stages) > 1 else ""))
-    if args.executor != "local":
-        return _sweep_on(args, stages)
+    if ex is not None:
+        return _sweep_on(args, ex, stages)
     if args.dry_run:
         for st in stages:
             for d in st:
@@ -138,11 +143,9 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     return 0 if all(r.ok for r in res) else 1
 
 
-def _sweep_on(args: argparse.Namespace, stages: list[list[Path]]) -> int:
+def _sweep_on(args: argparse.Namespace, ex: Any, stages: list[list[Path]]) -> int:
     """A sweep through a batch scheduler (executors.py, slurm.py): submit, or submit and wait."""
-    from .executors import make_executor
     from .runner import is_done, summary
-    ex = make_executor(args, job_name=f"spdem-{Path(args.out).resolve().name}")
     names = ["softening ramps", "loads"] if len(stages) > 1 else None
     if args.dry_run:
         scripts = ex.write_scripts(stages, Path(args.out), nprocs=args.np, timeout=args.timeout, names=names)
@@ -184,6 +187,8 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
     enqueue = json.loads(Path(args.enqueue).read_text()) if args.enqueue else None
     from .executors import make_executor
     executor = make_executor(args, job_name=f"spdem-calibrate-{args.set_out}") if args.executor != "local" else None
+    if executor is not None:
+        executor.check(1)
     s = calibrate(args.set_out, args.resolution, args.trials, out, jobs=args.jobs, seed=args.seed,
                   bed=not args.no_bed, envelope=args.envelope, progress=not args.no_progress, enqueue=enqueue,
                   executor=executor)

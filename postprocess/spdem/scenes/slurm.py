@@ -225,6 +225,13 @@ class SlurmExecutor:
     def __init__(self, opts: SlurmOptions | None = None) -> None:
         self.opts = opts or SlurmOptions()
 
+    def check(self, nprocs: int, submit: bool = True) -> None:
+        """Bad options, or (``submit``) no sbatch on PATH: a SceneError naming them."""
+        _check(self.opts, nprocs)
+        if submit:
+            for c in ("sbatch", "squeue"):
+                require(c)
+
     def write_scripts(self, stages: list[list[Path]], out: Path, nprocs: int = 1, timeout: float | None = None,
                       force: bool = False, names: list[str] | None = None) -> list[Path]:
         """OUT/slurm/stage<k>.sbatch for every stage (not submitted)."""
