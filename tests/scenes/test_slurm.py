@@ -139,6 +139,27 @@ def test_slurm_sweep_matches_local_and_resumes_a_cancelled_task(liggghts, slurm,
             assert result_line(d) == result_line(local / d.name), d.name
 
 
+# a tiny agglomerate (14 sub-particles): packs in a second or two
+TINY = {"radius": 3.3e-3, "max_time": 0.02, "relax_time": 0.0005}
+
+
+def test_slurm_failed_point_is_reported_and_the_others_finish(liggghts, slurm, tmp_path):
+    """One array of two (as a calibration trial's specimens): the bad deck's task fails with
+    its exit code and last error, the good one finishes; --status shows both."""
+    from spdem.scenes.slurm import SlurmExecutor, SlurmOptions
+    good = render("agglomerate", TINY, tmp_path / "good").parent
+    bad = render("agglomerate", TINY, tmp_path / "bad").parent
+    deck = bad / "in.agglomerate"
+    deck.write_text(deck.read_text().replace("run             1\n", "run             1\nnot_a_command 1\n", 1))
+    res = SlurmExecutor(SlurmOptions(partition=PARTITION, poll=1)).run_batch([bad, good], nprocs=1)
+    by = {r.rundir.name: r for r in res}
+    assert by["good"].ok and (good / "done.json").is_file()
+    assert by["bad"].rc == 1 and "Unknown command: not_a_command" in by["bad"].message
+    r = sweep("--status", str(tmp_path))
+    assert "2 points: 1 done, 0 running, 0 pending, 1 failed" in r.stdout, r.stdout
+    assert "rc=1: ERROR: Unknown command: not_a_command" in r.stdout
+
+
 # ----------------------------------------------------------------------------- without a cluster
 def test_array_spec_compresses_the_task_list():
     from spdem.scenes.slurm import array_spec
