@@ -40,8 +40,19 @@ def slurm(tmp_path_factory):
                     "munge with apt-get when run as root (scripts/ensure-debian-packages.sh slurm-wlm munge)")
     if not hasattr(os, "geteuid") or os.geteuid() != 0:
         pytest.skip("a local slurmd needs root (it starts the jobs as their user)")
-    with LocalSlurm(tmp_path_factory.mktemp("slurm")) as cluster:
-        yield cluster
+    # the cores here are shared (other runs, CI): ranks that wait for each other yield their
+    # core instead of spinning (3-8 s instead of 17-50 s for one 2-rank load on a busy
+    # machine, same numbers), under mpirun (local executor) and srun (tasks inherit it) alike
+    old = os.environ.get("OMPI_MCA_mpi_yield_when_idle")
+    os.environ["OMPI_MCA_mpi_yield_when_idle"] = "1"
+    try:
+        with LocalSlurm(tmp_path_factory.mktemp("slurm")) as cluster:
+            yield cluster
+    finally:
+        if old is None:
+            os.environ.pop("OMPI_MCA_mpi_yield_when_idle", None)
+        else:
+            os.environ["OMPI_MCA_mpi_yield_when_idle"] = old
 
 
 def sweep(*args: str, timeout: float = 900) -> subprocess.CompletedProcess:

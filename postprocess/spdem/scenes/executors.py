@@ -58,7 +58,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="slurm: one more sbatch option for the scripts, written with '=', e.g. --sbatch-line=--qos=short "
                         "or --sbatch-line=--mem=4G (repeatable)")
     g.add_argument("--max-running", type=int, default=None, metavar="N",
-                   help="slurm: at most N tasks of an array at once (default: as many as the cluster gives)")
+                   help="slurm: at most N tasks of an array at once, as --jobs here (default: as many as the cluster gives)")
     g.add_argument("--launcher", default="srun", choices=("srun", "mpirun"),
                    help="slurm: how a task starts its ranks (default srun; mpirun inside the allocation)")
     g.add_argument("--srun-mpi", default="pmix", metavar="TYPE",
@@ -106,21 +106,18 @@ def point_dirs(out: Path) -> list[Path]:
     return list(seen.values())
 
 
-def processes_in(rundir: Path) -> list[int]:
-    """PIDs of the processes on this machine whose working directory is ``rundir`` (Linux /proc)."""
+def working_dirs() -> set[Path]:
+    """The working directories of the processes on this machine (Linux /proc; else none)."""
     proc = Path("/proc")
-    if not proc.is_dir():
-        return []
-    target = Path(rundir).resolve()
-    pids = []
-    for entry in proc.iterdir():
-        if entry.name.isdigit():
-            try:
-                if Path(os.readlink(entry / "cwd")) == target:
-                    pids.append(int(entry.name))
-            except OSError:
-                continue
-    return pids
+    found: set[Path] = set()
+    if proc.is_dir():
+        for entry in proc.iterdir():
+            if entry.name.isdigit():
+                try:
+                    found.add(Path(os.readlink(entry / "cwd")))
+                except OSError:
+                    continue
+    return found
 
 
 def _json(p: Path) -> dict:
@@ -150,6 +147,7 @@ def status(out: Path) -> list[PointState]:
             queued = {}
             print(f"spdem.scenes: note: {exc}; showing the state files only", file=sys.stderr)
         acct = slurm.accounting(ids)
+    busy = working_dirs()
     states = []
     for d in dirs:
         task = where.get(str(d.resolve()))
@@ -163,7 +161,7 @@ def status(out: Path) -> list[PointState]:
             states.append(PointState(d, "running", f"Slurm {jt}, {q[0].lower()} for {q[2]}"))
         elif q:
             states.append(PointState(d, "pending", f"Slurm {jt}, {q[0].lower()} ({q[1]})"))
-        elif processes_in(d):
+        elif d.resolve() in busy:
             states.append(PointState(d, "running", "on this machine"))
         elif (d / "failed.json").is_file():
             info = _json(d / "failed.json")

@@ -286,9 +286,17 @@ class SlurmExecutor:
     def wait(self, subs: list[dict], progress: bool = True) -> None:
         """Return when no task of these submissions is queued or running any more."""
         ids = {s["job_id"] for s in subs}
-        last = ""
+        last, misses = "", 0
         while ids:
-            active = queue(ids)
+            try:
+                active = queue(ids)
+                misses = 0
+            except SceneError:           # the controller busy or restarting: try again, then give up
+                misses += 1
+                if misses > 5:
+                    raise
+                time.sleep(self.opts.poll)
+                continue
             if not active:
                 return
             running = sum(1 for st, _, _ in active.values() if st in ("RUNNING", "COMPLETING"))
