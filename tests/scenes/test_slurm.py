@@ -87,6 +87,7 @@ def wait_for(ok, timeout: float, what: str, cluster: LocalSlurm) -> None:
     pytest.fail(f"{what} within {timeout:g} s\n{cluster.logs()}")
 
 
+@pytest.mark.slow
 @pytest.mark.mpi
 def test_slurm_sweep_matches_local_and_resumes_a_cancelled_task(liggghts, slurm, tmp_path):
     from spdem.scenes.slurm import load_jobs, queue
@@ -154,6 +155,7 @@ def test_slurm_sweep_matches_local_and_resumes_a_cancelled_task(liggghts, slurm,
 TINY = {"radius": 3.3e-3, "max_time": 0.02, "relax_time": 0.0005}
 
 
+@pytest.mark.slow
 def test_slurm_failed_point_is_reported_and_the_others_finish(liggghts, slurm, tmp_path):
     """One array of two (as a calibration trial's specimens): the bad deck's task fails with
     its exit code and last error, the good one finishes; --status shows both."""
