@@ -1,0 +1,147 @@
+"""The bed_compression scene: the bed softened to a temperature's set (ramp), loaded by a
+servo-controlled plate (or, at load 0, left under its own weight) until the porosity
+stops changing.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from collections import OrderedDict
+from pathlib import Path
+from typing import Any
+
+from . import params as P
+from .bed_generation import BED_RESTITUTION
+from .compression import write_plate
+from .errors import SceneError
+from .scene_base import Param, Scene, _steps, g
+
+
+class BedCompression(Scene):
+    ramp_only = False
+    name = "bed_compression"
+    title = "packed bed softened to a temperature's set and loaded on its top surface (paper section 4)"
+    template = "bed_compression.in.j2"
+    params = {
+        "bed": Param(None, "bed_generation run directory, or a bed_ramp one (the bed softened already: no ramp here)", "path"),
+        "load": Param(1.4, "pressure on the top surface (kPa); 0: no plate, the bed under its own weight", nonneg=True, unit="kPa"),
+        "ramp_time": Param(0.005, "time of the ramp from 30 C to the temperature (linear in T, log-linear in f) (s)", positive=True, unit="s"),
+        "vel_max": Param(1.0, "plate: largest speed (m/s; far above the bed's compaction rate, it only guards against runaway)", positive=True, unit="m/s"),
+        "plate_mass": Param(None, "plate: the mass M it moves with under the load W and the bed's force (kg; default: "
+                                  "0.1 of the bed's mass)", positive=True, unit="kg"),
+        "plate_tau": Param(0.0, "plate: force-rate damping time tau (s): M dv/dt = F - W + tau dF/dt; the loaded phase's mean "
+                                "force is then W within tau W / t (default 0: a plain mass, measured best: docs/validation.md)",
+                           nonneg=True, unit="s"),
+        "plate_gap": Param(0.0, "plate starts this far above the highest sub-particle top (m; 0: touching, time zero is contact)", nonneg=True, unit="m"),
+        "steady_window": Param(0.02, "steady state: porosity range over this trailing time (s)", positive=True, unit="s"),
+        "steady_tol": Param(0.002, "steady state: porosity change tolerance over the window", positive=True),
+        "min_time": Param(0.02, "no steady state before this time after the load is applied (s)", nonneg=True, unit="s"),
+        "max_time": Param(0.4, "longest loaded time (s)", positive=True, unit="s"),
+        "restart_time": Param(0.02, "periodic restart files every this (s) for resuming", nonneg=True, unit="s"),
+        "dt_follows_factor": Param(True, "after the ramp the time step grows with the softened stiffness (1/sqrt f)", "bool"),
+        "dump_final": Param(True, "write the final frame (pictures, Figures 9-10)", "bool"),
+        "dump_every": Param(0, "a frame every this many steps of the loaded phase (movies; 0: none)", "int", nonneg=True),
+    }
+    defaults_override = {"temperature": 35.0, "restitution": BED_RESTITUTION}
+    # the material the bed was made of: taken from the bed unless given (then it must agree)
+    INHERITED = ("set", "scale", "sub_per_radius", "kt_ratio", "kn", "rnb", "rtb", "mu", "restitution",
+                 "rolling_factor", "twisting_factor", "shear_yield", "strength_weibull", "strength_seed")
+
+    def resolve(self, given: dict[str, Any]) -> dict[str, Any]:
+        bed = given.get("bed")
+        man = Path(str(bed)) / "manifest.json" if bed else None
+        if man is not None and man.is_file():
+            bp = json.loads(man.read_text()).get("parameters", {})
+            given = {**{k: bp[k] for k in self.INHERITED if k in bp and bp[k] is not None and k not in given}, **given}
+        return super().resolve(given)
+
+    def context(self, v, rundir=None):
+        ctx = self.base(v)
+        mat = ctx["mat"]
+        if v["bed"] is None:
+            raise SceneError("bed", "give the bed_generation (or bed_ramp) run directory (bed=DIR)")
+        bed = Path(v["bed"])
+        man = bed / "manifest.json"
+        if not man.is_file():
+            raise SceneError("bed", f"{man} does not exist: render (and run) bed_generation into {bed} first")
+        bm = json.loads(man.read_text())
+        if bm.get("scene") not in ("bed_generation", "bed_ramp"):
+            raise SceneError("bed", f"{man} is not a bed_generation or bed_ramp run (scene {bm.get('scene')!r})")
+        bp = bm["parameters"]
+        for k in ("scale", "sub_per_radius", "kt_ratio", "kn", "rnb", "rtb", "mu"):
+            if bp.get(k) != v[k] and not (bp.get(k) is None and v[k] is None):
+                raise SceneError(k, f"{v[k]!r} differs from the bed's {bp.get(k)!r} ({man}); the bed fixes it")
+        bctx = bm["context"]
+        f_t = ctx["factor"]
+        # the ramp starts from the set the bed was settled at (30 C, f = 1, unless the bed
+        # scene was given a temperature); none when the bed already has the target's set
+        f_b = float(bctx.get("factor", 1.0))
+        z = ctx["zeta"]
+        f_hi = max(f_b, f_t)
+        dt1 = P.choose_timestep(mat, f_hi, v["dt_factor"], v["timestep"], zeta=z)
+        dt2 = P.choose_timestep(mat, f_t, v["dt_factor"], v["timestep"], zeta=z) if v["dt_follows_factor"] else dt1
+        ctx["dt"], ctx["dt2"] = dt1, dt2
+        ctx["dt_crit"] = P.dt_limit(mat, f_hi, z)
+        window = v["steady_window"]
+        check_time = window / 4.0
+        check = _steps(check_time, dt2)
+        # the ramp ends on an output step: the loaded phase's averages (fix ave/time every
+        # `check` steps) are then read at the steps they are computed at
+        nramp = 0 if math.isclose(f_b, f_t, rel_tol=1e-9) else check * math.ceil(_steps(v["ramp_time"], dt1) / check)
+        # a settled bed's bed.restart is copied in; a softening ramp's softened.restart is read
+        # where it is (the ramp of a sweep runs after the loads are rendered)
+        from_ramp = bm.get("scene") == "bed_ramp"
+        restart_src = bed / ("softened.restart" if from_ramp else "bed.restart")
+        if restart_src.is_file() and rundir is not None and not from_ramp:
+            bed_restart, inputs = "bed.restart", {"bed.restart": restart_src}
+        else:
+            base = Path(rundir).resolve() if rundir is not None else Path.cwd()
+            bed_restart, inputs = os.path.relpath(restart_src.resolve(), base), {}
+        rc = bctx["cyl_radius"]
+        load = 0.0 if self.ramp_only else v["load"]
+        bed_mass = bctx["n_agg"] * bctx.get("template_n", bctx.get("nspheres", 1)) * mat.mass
+        plate_mass = v["plate_mass"] if v["plate_mass"] is not None else 0.1 * bed_mass
+        force = load * 1e3 * bctx["a_cyl"]
+        if load > 0:
+            inputs["plate.stl"] = lambda p, h=rc + 2 * mat.r_sub: write_plate(p, h)
+        ctx.update(
+            bed_dir=str(bed), bed_restart=bed_restart, r_agg=bctx["r_agg"], n_agg=bctx["n_agg"], cyl_radius=rc,
+            a_cyl=bctx["a_cyl"], v_agg=bctx["v_agg"], cells=bctx["cells"], box=bctx["box"], ntypes=2,
+            gravity=bctx["gravity"], bond_gap=bctx["bond_gap"], load=load, force=force, ramp_only=self.ramp_only,
+            nramp=nramp, ln_factor=math.log(f_t), ln_factor0=math.log(f_b), factor0=f_b, bed_temperature=bp.get("temperature", 30.0),
+            vel_max=v["vel_max"], plate_mass=plate_mass, plate_tau=v["plate_tau"], plate_gap=v["plate_gap"],
+            check_steps=check, window_checks=4, steady_tol=v["steady_tol"],
+            min_checks=int(math.ceil(v["min_time"] / (check * dt2))),
+            max_checks=max(1, int(math.ceil(v["max_time"] / (check * dt2)))),
+            # on an output step too: a resumed run starts where the averages are computed
+            restart_every=check * math.ceil(_steps(v["restart_time"], dt2) / check) if v["restart_time"] > 0 else 0,
+            wall_factor=f_t, dump_final=v["dump_final"], dump_every=v["dump_every"], inputs=inputs, skin=bctx["skin"], processors="* * 1",
+            t_ramp=nramp * dt1, template_n=bctx.get("template_n", bctx.get("nspheres")), nspheres=bctx.get("nspheres"),
+        )
+        if v["vel_max"] >= ctx["skin"] / (2 * dt2):
+            raise SceneError("vel_max", f"{v['vel_max']:g} m/s must be below skin/(2 dt) = {ctx['skin'] / (2 * dt2):.3g} m/s (servo limit)")
+        ctx["effects"] = OrderedDict([
+            ("gravity", f"{g(bctx['gravity'])} m/s2 along -z"),
+            ("bonds", "from the bed's restart (no new bonds); rolling/twisting springs"),
+            ("temperature", (f"factor ramped from the bed's {g(f_b)} to {g(f_t)} over {nramp} steps ({g(v['ramp_time'])} s), ln f linear in time "
+                             f"(= linear in T), then held; time step {g(dt1)} s in the ramp, {g(dt2)} s after") if nramp else
+                            f"factor {g(f_t)} throughout (the bed was settled at this temperature's set: no ramp); time step {g(dt2)} s"),
+            ("walls", "cylinder and bottom (primitives); stiffness and friction at the target temperature's factor"),
+            ("loading", (f"plate (plate.stl) laid on the highest sub-particle, loaded with {g(force)} N = {g(load)} kPa: it moves as a "
+                         f"mass {g(plate_mass)} kg under the load and the bed's force, force-rate damping {g(v['plate_tau'])} s "
+                         f"(fix mesh/surface/stress + move/mesh linear/variable)")
+                        if load > 0 else ("none (the softened bed is written as softened.restart, for loads to branch from)"
+                                          if self.ramp_only else "none (load 0: no plate, no servo)")),
+            ("damping", f"contact damping (restitution {g(v['restitution'])})"),
+            ("outputs", (f"table ramp.txt every {check} steps; softened.restart (the softened bed) at the end" if self.ramp_only else
+                         f"table bed_compression.txt and thermo every {check} steps after the ramp: bed height "
+                         f"({'the plate' if load > 0 else 'the highest sub-particle top, where a plate would rest'}; eq. 6), "
+                         "porosity, plate force, bonds; " + ("final frame final.dump" if v["dump_final"] else "no frames"))),
+            ("steady state", "none (ramp only)" if self.ramp_only else
+                             f"porosity within {g(v['steady_tol'])} of every check over the last {g(window)} s, "
+                             f"not before {g(v['min_time'])} s of load, at most {g(v['max_time'])} s"),
+            ("restart", f"restart.a/b every {ctx['restart_every']} steps (resume)" if ctx["restart_every"] else "none"),
+        ])
+        return self.finish(ctx, v, check)

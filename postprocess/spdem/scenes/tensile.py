@@ -1,0 +1,67 @@
+"""The tensile scene: the cylinder template pulled apart at its end layers.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import OrderedDict
+
+from spdem.targets import PAPER
+
+from .scene_base import Param, Scene, _gap, _steps, _template_for, g
+
+
+# ----------------------------------------------------------------------------- tensile
+class Tensile(Scene):
+    name = "tensile"
+    title = "tensile test of the bonded cylinder (paper section 3.1)"
+    template = "tensile.in.j2"
+    params = {
+        "template": Param(None, "cylinder sphere file (default: templates/agglomerates/ for the scale)", "path"),
+        "pull_speed": Param(PAPER.tensile_pull_speed, "speed of each end layer, outwards (m/s)", positive=True, unit="m/s"),
+        "end_layer": Param(2.0, "thickness of each end layer, in sub-particle radii", positive=True),
+        "strain_max": Param(0.12, "run until this engineering strain", positive=True),
+        "output_strain": Param(0.001, "table/thermo interval in strain", positive=True),
+        "dump_strains": Param([0.0, 0.02, 0.05, 0.10], "strains at which a frame is written (pictures, Figure 4); empty: none", "floats", nonneg=True),
+    }
+
+    def context(self, v, rundir=None):
+        ctx = self.base(v)
+        mat = ctx["mat"]
+        sf = _template_for(v, "cylinder", PAPER.tensile_radius)
+        ext = sf.extent()
+        L0 = float(ext[0, 1] - ext[0, 0])
+        R = float(sf.header.get("radius", max(abs(ext[1]).max(), abs(ext[2]).max())))
+        rmax = float(max(abs(ext[1]).max(), abs(ext[2]).max()))
+        dt = ctx["dt"]
+        vpull = v["pull_speed"]
+        t_end = v["strain_max"] * L0 / (2 * vpull)
+        nsteps = _steps(t_end, dt)
+        out_every = max(1, int(round(v["output_strain"] * L0 / (2 * vpull) / dt)))
+        dumps = sorted(set(s for s in v["dump_strains"] if s <= v["strain_max"] + 1e-12))
+        dump_steps = [int(round(s * L0 / (2 * vpull) / dt)) for s in dumps]
+        half = 0.5 * L0 * (1 + v["strain_max"]) + 4 * mat.r_sub
+        side = rmax + 4 * mat.r_sub
+        ctx.update(
+            spheres="specimen.txt", nspheres=sf.n, length0=L0, radius=R, area0=math.pi * R**2,
+            box=[-half, half, -side, side, -side, side], ntypes=1, bond_gap=_gap(v, sf),
+            pull_speed=vpull, end_layer=v["end_layer"] * mat.r_sub, nsteps=nsteps,
+            strain_max=v["strain_max"], out_every=out_every, dumps=list(zip(dumps, dump_steps)),
+            inputs={"specimen.txt": sf.path}, template_coordination=sf.header.get("coordination"),
+            template_path=str(sf.path),
+        )
+        ctx["effects"] = OrderedDict([
+            ("gravity", "none"),
+            ("bonds", f"formed at insertion (step 1) from the template, gap {g(ctx['bond_gap'])}; rolling/twisting springs"),
+            ("walls", "none"),
+            ("loading", f"end layers ({g(v['end_layer'])} r_i thick) moved apart at {g(vpull)} m/s each "
+                        "(fix setforce 0 + initial velocity, no rotation); interior starts on the same linear velocity profile"),
+            ("damping", f"contact damping (restitution {g(v['restitution'])})"),
+            ("outputs", f"table tensile.txt and thermo every {out_every} steps ({g(v['output_strain'])} strain): force on the ends, "
+                        "length, strain, stress, broken bonds; frames at strains " + (", ".join(g(s) for s in dumps) or "none")),
+            ("restart", "none (short run)"),
+        ])
+        ctx = self.finish(ctx, v, out_every)
+        if v["thermo_every"]:
+            ctx["out_every"] = v["thermo_every"]
+        return ctx
