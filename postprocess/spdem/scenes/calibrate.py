@@ -213,13 +213,9 @@ def score(numbers: dict[str, float | None]) -> tuple[float, dict[str, float]]:
 # --------------------------------------------------------------------------- the bed stage
 def bed_porosity(rundir: Path) -> float:
     """Initial porosity of a settled bed run: eq. 6 with H_bed the highest sub-particle top
-    (where a plate laid on the bed rests), from its last table row."""
-    from .analysis import read_table
-    man = json.loads((rundir / "manifest.json").read_text())
-    t = read_table(rundir / "bed.txt")
-    h = float(t["height"][-1]) if "surface" in t else float(t["zmax"][-1])
-    ctx = man["context"]
-    return 1.0 - ctx["v_agg"] / (ctx["a_cyl"] * h)
+    (where a plate laid on the bed rests), as the deck's final BED line gives it."""
+    from .analysis import bed_numbers
+    return float(bed_numbers(rundir)["numbers"]["porosity"])
 
 
 def fit_envelope(resolution: float, work: Path, target: float, log: Callable[[str], None],

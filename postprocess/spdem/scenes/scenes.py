@@ -699,7 +699,9 @@ class BedCompression(Scene):
     defaults_override = {"temperature": 35.0, "restitution": BED_RESTITUTION}
     # the material the bed was made of: taken from the bed unless given (then it must agree)
     INHERITED = ("set", "scale", "sub_per_radius", "kt_ratio", "kn", "rnb", "rtb", "mu", "restitution",
-                 "rolling_factor", "twisting_factor", "shear_yield", "strength_weibull", "strength_seed")
+                 "rolling_factor", "twisting_factor", "shear_yield", "strength_weibull", "strength_seed",
+                 "creep_time", "creep_exponent", "creep_yield", "creep_max_stretch", "adhesion", "adhesion_age",
+                 "adhesion_strength")
 
     def resolve(self, given: dict[str, Any]) -> dict[str, Any]:
         bed = given.get("bed")
