@@ -380,7 +380,7 @@ def calibrate(set_out: str, resolution: float, trials: int, out: Path, jobs: int
     # ---- stage 2: bond parameters
     dims = space_for(resolution)
     storage = optuna.storages.RDBStorage(f"sqlite:///{out / 'study.db'}", heartbeat_interval=60, grace_period=180,
-                                         heartbeat_stale_trial_callback=optuna.storages.RetryFailedTrialCallback(max_retry=1))
+                                         heartbeat_stale_trial_callback=optuna.storages.RetryHeartbeatStaleTrialCallback(max_retry=1))
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     study = optuna.create_study(study_name=set_out, storage=storage, load_if_exists=True, direction="minimize",
                                 sampler=optuna.samplers.TPESampler(seed=seed, multivariate=True, n_startup_trials=min(20, trials)))
@@ -435,7 +435,6 @@ def calibrate(set_out: str, resolution: float, trials: int, out: Path, jobs: int
     params.setdefault("restitution", 0.5)
     params.setdefault("strength_seed", 1)
     params["bed_restitution"] = 0.3
-    root = sets_dir.parent
     meta = {
         "name": set_out, "resolution": float(resolution), "fitted_to": fitted,
         "made_by": f"python -m spdem.scenes calibrate --set-out {set_out} --resolution {resolution:g} --trials {trials}"
@@ -451,9 +450,10 @@ def calibrate(set_out: str, resolution: float, trials: int, out: Path, jobs: int
                 "Met: " + (", ".join(met) or "none") + "; missed: " + (", ".join(missed) or "none") + ".",
                 "Best trial's numbers: " + ", ".join(f"{k} {_fmt(numbers.get(k))}" for k in errors) + ".",
                 f"Study: {out} ({len(study.trials)} trials). Regenerate: make calibrate."]
+    # template paths relative to the repository when they are in it (the shipped sets), else absolute
     path = write_set(sets_dir / f"{set_out}.toml", meta, params,
-                     {k: str(v.resolve().relative_to(root.resolve())) if v.resolve().is_relative_to(root.resolve()) else str(v)
-                      for k, v in templates.items()}, comments)
+                     {k: str(v.resolve().relative_to(P.ROOT.resolve())) if v.resolve().is_relative_to(P.ROOT.resolve())
+                      else str(v.resolve()) for k, v in templates.items()}, comments)
     summary = dict(set=str(path), envelope=envelope, bed_points=bed_points, best_trial=best.number, score=best.value,
                    numbers=numbers, errors=errors, values=values, trials=len(study.trials),
                    wall_s=round(time.time() - t_start, 1))

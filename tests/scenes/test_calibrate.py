@@ -1,0 +1,45 @@
+"""The calibration command (spdem.scenes.calibrate): targets scored in units of their
+tolerance, a resumable optuna study, a set file written with what it was fitted to."""
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import pytest
+
+from spdem.scenes.calibrate import TARGETS, Target, calibrate, score
+from spdem.scenes.psets import load_set
+
+
+def test_errors_are_in_units_of_the_tolerance() -> None:
+    rel = Target("x", 4.9e5, 0.10, "relative", "")
+    assert rel.error(4.9e5 * 1.1) == pytest.approx(1.0) and rel.error(4.9e5 * 0.8) == pytest.approx(-2.0)
+    ab = Target("e", 0.03, 0.005, "absolute", "")
+    assert ab.error(0.04) == pytest.approx(2.0)
+    one = Target("w", 0.9, 0.05, "at_least", "")
+    assert one.error(1.0) == 0.0 and one.error(0.8) == pytest.approx(-2.0)
+    assert rel.error(None) == 10.0            # a number the run did not give scores as a miss
+    perfect = {t.name: t.paper for t in TARGETS}
+    total, errors = score(perfect)
+    assert total == 0.0 and set(errors) == {t.name for t in TARGETS}
+
+
+@pytest.mark.slow
+def test_a_small_study_writes_a_set_and_resumes(liggghts: Path, tmp_path: Path) -> None:
+    sets = tmp_path / "sets"
+    out = tmp_path / "study"
+    s = calibrate("tiny", 5, 2, out, jobs=1, bed=False, sets_dir=sets, progress=False)
+    assert s["trials"] == 2 and (out / "study.db").is_file()
+    rows = list(csv.DictReader((out / "trials.csv").open()))
+    assert len(rows) == 2 and all(float(r["score"]) >= 0 for r in rows)
+    assert (out / "trials.png").is_file() and (out / "trials.md").is_file()
+    ps = load_set(str(sets / "tiny.toml"))
+    assert ps.meta["resolution"] == 5.0 and "tensile_max" in ps.meta["fitted_to"]
+    assert ps.parameters["mu"] == 0.04                       # kept from Table 1
+    assert all(ps.template(k.split("_R")[0], float(k.split("_R")[1][:-2].replace("_", ".")) * 1e-3).is_file()
+               for k in ps.templates)
+    # the same call again does nothing more; one more trial resumes the study
+    again = calibrate("tiny", 5, 2, out, jobs=1, bed=False, sets_dir=sets, progress=False)
+    assert again["trials"] == 2
+    more = calibrate("tiny", 5, 3, out, jobs=1, bed=False, sets_dir=sets, progress=False)
+    assert more["trials"] == 3
