@@ -296,3 +296,22 @@ def test_outside_a_checkout_the_scenes_fail_clearly_or_use_spdem_root(tmp_path):
     r = subprocess.run([PY, "-c", code], env={**env, "SPDEM_ROOT": str(ROOT)}, capture_output=True, text=True, cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     assert r.stdout == render_text("tensile", {})[0]
+
+
+def _matrix(text: str, name: str) -> list[float]:
+    line = next(c for c in commands(text) if re.search(rf"property/global {name} peratomtypepair", c))
+    return [float(x) for x in line.split("peratomtypepair", 1)[1].split()[1:]]
+
+
+@pytest.mark.parametrize("temperature", [30.0, 35.0, 39.0])
+def test_wall_pairs_do_not_stretch_the_bond_cutoff(temperature: float):
+    """hooke/bond sizes its neighbour cut-off from the largest R_NB / K_N over every type pair.
+    The wall type (2) is softened with the bed (K_N x f) but never bonds: its strengths must
+    follow (x f), else the cut-off grows as 1/f (at 39 C: a neighbour list overflow on the demo's
+    bed, 'boost neigh_modify one')."""
+    t, _ = render_text("compression", {"temperature": temperature})
+    kn, rnb, rtb = (_matrix(t, n) for n in ("kn", "bondNormalStrength", "bondTangentialStrength"))
+    assert len(kn) == len(rnb) == len(rtb) == 4
+    for k, s, st in zip(kn, rnb, rtb):
+        assert s / k == pytest.approx(rnb[0] / kn[0], rel=1e-4)
+        assert st / k == pytest.approx(rtb[0] / kn[0], rel=1e-4)
