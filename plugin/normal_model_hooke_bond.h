@@ -147,6 +147,7 @@ namespace ContactModels
       opt.creep_yield = keywords.number[CREEP_YIELD];
       opt.creep_max_stretch = keywords.number[CREEP_MAX_STRETCH];
       opt.creep_min_length = keywords.number[CREEP_MIN_LENGTH];
+      opt.creep_n = keywords.number[CREEP_STRESS_EXPONENT];
       opt.adhesion = keywords.on[BOND_ADHESION];
       opt.adhesion_age = keywords.number[ADHESION_AGE];
       opt.adhesion_strength = keywords.number[ADHESION_STRENGTH];
@@ -263,6 +264,7 @@ namespace ContactModels
       if (opt.creep_time > 0.0) {
         pass.creep_tau = opt.creep_time * pow(factor, opt.creep_exponent);
         pass.creep_decay = exp(-update->dt / pass.creep_tau);
+        pass.creep_dt_tau = update->dt / pass.creep_tau;
       }
       // arrays and numbers the pair loop reads, fetched once per pass
       pass.omega = atom->omega; pass.rmass = atom->rmass; pass.mass = atom->mass;
@@ -444,26 +446,37 @@ namespace ContactModels
     }
 
     // ------------------------------------------------------------------ creep
-    // Bingham-Maxwell rest-length flow (bondCreepTime tau0 > 0): the part of a bond's elastic
-    // force beyond its yield force F_y relaxes with the Maxwell time tau = tau0 f^q,
-    //   d(d0)/dt = -(F - F_y)/eta  for F > F_y (compression; tension alike), eta = tau K_N,
-    // integrated exactly over a step with the separation held: F - F_y -> (F - F_y) e^(-dt/tau).
+    // Bingham-Maxwell rest-length flow (bondCreepTime tau0 > 0): the part X = F - F_y of a
+    // bond's elastic force beyond its yield force F_y flows with the Maxwell time tau = tau0 f^q,
+    //   d(d0)/dt = -(X/eta) (X/F_s)^(n-1)  for F > F_y (compression; tension alike), eta = tau K_N,
+    // F_s = w R_NB the bond's strength, n = bondCreepStressExponent (1: a linear dashpot; > 1: a
+    // Norton power law). Integrated exactly over a step with the separation held:
+    //   X -> X e^(-dt/tau)                                   (n = 1)
+    //   X -> X (1 + (n - 1) (dt/tau) (X/F_s)^(n-1))^(-1/(n-1))  (n > 1).
     // The same for the shear spring with K_T and R_TB (eta_t = tau K_T). A rest length never
     // creeps below bondCreepMinLength times the bond's formed length (default 1: tension and
     // shear creep, compression does not; below 1 the agglomerate may densify, so far).
+    inline double relaxed(double X, double Fs) const
+    {
+      if (opt.creep_n == 1.0) return X * pass.creep_decay;
+      const double m = opt.creep_n - 1.0;
+      return X * pow(1.0 + m * pass.creep_dt_tau * pow(X / Fs, m), -1.0 / m);
+    }
+
     __attribute__((noinline)) void creep(double *hist, double r, const Coefficients & c) const
     {
       const double w = h_strength >= 0 ? hist[h_strength] : 1.0;
-      const double Fy = opt.creep_yield * w * c.strength_n;
+      const double Fs = w * c.strength_n, Fy = opt.creep_yield * Fs;
       const double F = c.kn * (hist[h_length] - r);        // > 0 compression
-      if (F > Fy)       hist[h_length] = r + (Fy + (F - Fy) * pass.creep_decay) / c.kn;
-      else if (F < -Fy) hist[h_length] = r + (-Fy + (F + Fy) * pass.creep_decay) / c.kn;
+      if (F > Fy)       hist[h_length] = r + (Fy + relaxed(F - Fy, Fs)) / c.kn;
+      else if (F < -Fy) hist[h_length] = r + (-Fy - relaxed(-F - Fy, Fs)) / c.kn;
       const double floor_length = opt.creep_min_length * hist[h_length0];
       if (hist[h_length] < floor_length) hist[h_length] = floor_length;
       double * const shear = &hist[h_shear];
-      const double Ft = c.kt * norm3(shear), Fyt = opt.creep_yield * w * c.strength_t;
+      const double Fst = w * c.strength_t;
+      const double Ft = c.kt * norm3(shear), Fyt = opt.creep_yield * Fst;
       if (Ft > Fyt) {
-        const double scale = (Fyt + (Ft - Fyt) * pass.creep_decay) / Ft;
+        const double scale = (Fyt + relaxed(Ft - Fyt, Fst)) / Ft;
         shear[0] *= scale; shear[1] *= scale; shear[2] *= scale;
       }
     }
@@ -720,7 +733,7 @@ namespace ContactModels
       double bond_gap, roll_factor, twist_factor, max_overlap;
       double weibull_m;          // Weibull modulus of the bond strengths, 0: none
       uint64_t strength_seed;
-      double creep_time, creep_exponent, creep_yield, creep_max_stretch, creep_min_length;   // creep, off at 0
+      double creep_time, creep_exponent, creep_yield, creep_max_stretch, creep_min_length, creep_n;   // creep, off at 0
       bool adhesion;
       double adhesion_age, adhesion_strength;
     } opt;
@@ -734,7 +747,7 @@ namespace ContactModels
       double **omega, *rmass, *mass, *intact;
       int nlocal;
       double dt;
-      double creep_tau, creep_decay;   // tau0 f^q and exp(-dt/tau) (creep on)
+      double creep_tau, creep_decay, creep_dt_tau;   // tau0 f^q and exp(-dt/tau) (creep on)
     } pass;                 // set in beginPass for the pair loop
     double damping_scale;   // sqrt(factor) with dampingFollowsTemperature, else 1
     // history offsets

@@ -34,6 +34,17 @@ def test_creeps_at_the_excess_force_over_eta(liggghts: Path, tmp_path: Path, for
     assert np.allclose(t["fx"][late], force, rtol=0.01)
 
 
+@pytest.mark.parametrize("force", [1.2, 1.5])
+def test_norton_creep_rate_is_the_power_of_the_excess_force(liggghts: Path, tmp_path: Path, force: float) -> None:
+    """bondCreepStressExponent n = 3: the pair stretches at (X/eta)(X/R_NB)^(n-1), X = F - F_y
+    (at 1.2 and 1.5 N the rates differ by 5.4, where the linear law gives 1.75)."""
+    n = 3.0
+    run_deck("pair_creep.in", tmp_path, {"Fpull": force, "gn": GN,
+                                         "pair_extra": f"bondCreepTime 1e-3 bondCreepYield 0.5 bondCreepStressExponent {n:g}"})
+    X = force - YIELD * RNB
+    assert creep_rate(read_table(tmp_path / "creep.txt")) == pytest.approx(X / (TAU * KN) * (X / RNB) ** (n - 1), rel=0.01)
+
+
 def test_no_creep_below_the_yield_force(liggghts: Path, tmp_path: Path) -> None:
     run_deck("pair_creep.in", tmp_path, {"Fpull": 0.6, "gn": GN})
     t = read_table(tmp_path / "creep.txt")

@@ -119,6 +119,8 @@ COMMON: dict[str, Param] = {
                              "times, docs/validation.md)", nonneg=True, unit="s"),
     "creep_exponent": Param(1.0, "bond creep: tau = tau0 f^q with the temperature factor f (bondCreepExponent q)"),
     "creep_yield": Param(0.5, "bond creep: only the force beyond this fraction of the bond's strength flows (bondCreepYield)", nonneg=True),
+    "creep_stress_exponent": Param(1.0, "bond creep: Norton exponent n, rate (X/eta)(X/(w R_NB))^(n-1) of the force X "
+                                        "beyond yield (bondCreepStressExponent; 1: linear)", positive=True),
     "creep_max_stretch": Param(0.2, "bond creep: a bond crept beyond (1 + this) of its formed length breaks (bondCreepMaxStretch)", positive=True),
     "adhesion": Param(False, "sub-particles of an agglomerate that touch again (necking, closing cracks) bond at r_i + r_j "
                              "(bondAdhesion)", "bool"),
@@ -231,11 +233,15 @@ class Scene:
             ctx["effects"]["everything on"] = "comparison deck: + gravity, box walls, dump and thermo every 100 steps"
         ctx.setdefault("dump_every", 0)
         ctx.setdefault("restart_every", 0)
+        if v["creep_stress_exponent"] < 1.0:
+            raise SceneError("creep_stress_exponent", f"must be >= 1 (1: linear creep), got {v['creep_stress_exponent']:g}")
         if 0.0 < v["strength_weibull"] < 0.5:
             raise SceneError("strength_weibull", f"must be 0 (no scatter) or >= 0.5, got {v['strength_weibull']:g}")
         if v["creep_time"] > 0 and "bonds" in ctx["effects"]:
             ctx["effects"]["bonds"] += (f"; creep: the force beyond {g(v['creep_yield'])} of the strength relaxes with tau "
-                                        f"{g(v['creep_time'])} s x f^{g(v['creep_exponent'])} (bondCreepTime)")
+                                        f"{g(v['creep_time'])} s x f^{g(v['creep_exponent'])} (bondCreepTime)"
+                                        + (f", rate to the power {g(v['creep_stress_exponent'])} of the force (Norton)"
+                                           if v["creep_stress_exponent"] != 1.0 else ""))
         if v["adhesion"] and "bonds" in ctx["effects"]:
             ctx["effects"]["bonds"] += (f"; adhesion: touching sub-particles of an agglomerate bond again after "
                                         f"{g(v['adhesion_age'])} s at {g(v['adhesion_strength'])} of the strength (bondAdhesion)")
@@ -275,6 +281,8 @@ def pair_laws(v: dict[str, Any]) -> str:
     if v["creep_time"] > 0:
         words.append(f"bondCreepTime {g(v['creep_time'])} bondCreepExponent {g(v['creep_exponent'])} "
                      f"bondCreepYield {g(v['creep_yield'])} bondCreepMaxStretch {g(v['creep_max_stretch'])}")
+        if v["creep_stress_exponent"] != 1.0:
+            words.append(f"bondCreepStressExponent {g(v['creep_stress_exponent'])}")
     if v["adhesion"]:
         words.append(f"bondAdhesion on adhesionAge {g(v['adhesion_age'])} adhesionStrength {g(v['adhesion_strength'])}")
     return "".join(" " + w for w in words)
