@@ -33,6 +33,7 @@ VARIANTS: dict[str, dict] = {
     "restitution 0.2 (dt 0.08)": {"restitution": 0.2, "dt_factor": 0.08},
     "no bonded rolling or twisting springs": {"rolling_factor": 0.0, "twisting_factor": 0.0},
     "frames every 1000 steps": {"dump_every": 1000},
+    "dt 0.11 and tolerance 0.004 (the cheapest of each kind together)": {"dt_factor": 0.11, "steady_tol": 0.004},
 }
 
 

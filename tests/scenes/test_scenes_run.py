@@ -252,6 +252,27 @@ def test_loaded_run_resumes_where_it_was_interrupted(small_bed, tmp_path):
     assert final["atoms"] == ref_final["atoms"] and final["broken"] == ref_final["broken"]
 
 
+@pytest.mark.slow
+def test_a_resumed_loaded_run_ends_at_max_time(small_bed, tmp_path):
+    """The load loop counts its checks from where it starts: a run resumed late in its loaded
+    phase must still end at max_time of load, not max_time after the resume (it did: the
+    39 C, 4.7 kPa bed resumed at 0.045 s ran to 0.140 s with max_time 0.1)."""
+    values = {"bed": str(small_bed), "temperature": 39, "load": 3.0, "ramp_time": 0.002,
+              "steady_tol": 1e-9, "min_time": 0.004, "steady_window": 0.008, "max_time": 0.02,
+              "restart_time": 0.008, "dump_final": False}
+    render("bed_compression", values, tmp_path)
+    run(tmp_path)
+    ref = read_table(tmp_path / "bed_compression.txt")
+    assert ref["time_load"][-1] == pytest.approx(0.02, rel=0.05)
+    (tmp_path / "done.json").unlink()
+    r = run_dir(tmp_path, nprocs=1, timeout=600)
+    assert r.ok and r.resumed, r.message
+    t = read_table(tmp_path / "bed_compression.txt")
+    assert len(t["step"]) > len(ref["step"]), "the resumed run appended rows"
+    assert t["time_load"][-1] <= ref["time_load"][-1] * (1 + 1e-9), \
+        f"resumed run ran to {t['time_load'][-1]:.4f} s of load, max_time 0.02"
+
+
 TINY_BED = {"n_agg": 6, "cyl_radius": 0.012, "cyl_height": 0.06, "check_time": 0.002, "max_time": 0.2,
             "restart_time": 0.0}
 TINY_LOAD = {"temperature": 39, "load": 3.0, "ramp_time": 0.002, "steady_window": 0.008, "min_time": 0.004,

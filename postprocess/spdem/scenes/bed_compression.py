@@ -117,6 +117,7 @@ class BedCompression(Scene):
             check_steps=check, window_checks=4, steady_tol=v["steady_tol"],
             min_checks=int(math.ceil(v["min_time"] / (check * dt2))),
             max_checks=max(1, int(math.ceil(v["max_time"] / (check * dt2)))),
+            check_time=check * dt2,
             # on an output step too: a resumed run starts where the averages are computed
             restart_every=check * math.ceil(_steps(v["restart_time"], dt2) / check) if v["restart_time"] > 0 else 0,
             wall_factor=f_t, dump_final=v["dump_final"], dump_every=v["dump_every"], inputs=inputs, skin=bctx["skin"], processors="* * 1",
