@@ -205,13 +205,15 @@ namespace ContactModels
 
       kn_max = kt_max = gamma_over_sqrt_kn = 0.0;
       double stretch_max = 0.0;   // largest elastic stretch before a tensile break, per radsum
+      int imax = 1, jmax = 1;
       const double rmin = registry.min_radius();
       for (int i = 1; i <= nt; i++)
         for (int j = 1; j <= nt; j++) {
           kn_max = fmax(kn_max, k_n[i][j]);
           gamma_over_sqrt_kn = fmax(gamma_over_sqrt_kn, gamma_n[i][j] / sqrt(k_n[i][j]));
           kt_max = fmax(kt_max, k_t[i][j]);
-          if (rmin > 0.0) stretch_max = fmax(stretch_max, strength_n[i][j] / k_n[i][j] / (2.0 * rmin));
+          const double stretch = rmin > 0.0 ? strength_n[i][j] / k_n[i][j] / (2.0 * rmin) : 0.0;
+          if (stretch > stretch_max) { stretch_max = stretch; imax = i; jmax = j; }
         }
 
       // A bonded pair must get a callback until it breaks: beyond cdf*radsum the pair
@@ -222,6 +224,16 @@ namespace ContactModels
       // a crept bond may be up to (1 + max stretch) times its formed length before it breaks
       const double crept = opt.creep_time > 0.0 ? (1.0 + opt.bond_gap) * opt.creep_max_stretch : 0.0;
       neighbor->register_contact_dist_factor(1.0 + opt.bond_gap + crept + stretch_max + 0.02);
+      if (stretch_max > 1.0 && comm->me == 0) {
+        // e.g. a wall type softened (K_N x f) with its R_NB left at 30 C: the wall never bonds,
+        // but its pairs would size every neighbour list ("Neighbor list overflow")
+        char buf[512];
+        snprintf(buf, sizeof(buf), "model hooke/bond: types %d-%d: bondNormalStrength / kn = %g m lets a bond stretch "
+                 "%g (r_i + r_j) before it breaks, so the neighbour cut-off grows to %g (r_i + r_j); for types that never "
+                 "bond (walls) give strengths scaled like their stiffness", imax, jmax, strength_n[imax][jmax] / k_n[imax][jmax],
+                 stretch_max, 1.0 + opt.bond_gap + crept + stretch_max + 0.02);
+        error->warning(FLERR, buf);
+      }
 
       if (factor_var >= 0) {
         factor_var = input->variable->find(factor_name);

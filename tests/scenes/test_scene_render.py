@@ -1,4 +1,5 @@
-"""Rendering of the scene decks (no LIGGGHTS run): parameters, effects, errors, decks/ in sync."""
+"""Rendering of the scene decks: parameters, effects, errors, decks/ in sync (no LIGGGHTS run, but for the
+model's set-up warning on a rendered deck, one step)."""
 from __future__ import annotations
 
 import json
@@ -315,3 +316,29 @@ def test_wall_pairs_do_not_stretch_the_bond_cutoff(temperature: float):
     for k, s, st in zip(kn, rnb, rtb):
         assert s / k == pytest.approx(rnb[0] / kn[0], rel=1e-4)
         assert st / k == pytest.approx(rtb[0] / kn[0], rel=1e-4)
+
+
+@pytest.mark.parametrize("scaled", [True, False])
+def test_model_warns_when_a_type_pair_stretches_the_cutoff(liggghts, tmp_path, scaled: bool):
+    """The deck's wall strengths unscaled (as before the fix above) at 39 C: hooke/bond warns at
+    set-up, naming the type pair and the cut-off it would need; with the rendered deck it does not."""
+    from spdem.scenes.decks import run_deck
+    d = tmp_path / "c"
+    render("compression", {"temperature": 39.0}, d)
+    deck = d / "in.compression"
+    lines = deck.read_text().splitlines()
+    # the specimen is inserted in the first run; the model sizes its cut-off at the next set-up,
+    # when the sub-particles' radius is known: keep the deck up to its second run, of one step
+    runs = [k for k, ln in enumerate(lines) if ln.startswith("run ")]
+    lines = lines[:runs[1]] + ["run             1"]
+    if not scaled:
+        rnb = _matrix(deck.read_text(), "bondNormalStrength")[0]
+        lines = [re.sub(r"bondNormalStrength peratomtypepair 2 .*", f"bondNormalStrength peratomtypepair 2 {rnb:g} {rnb:g} {rnb:g} {rnb:g}", ln)
+                 for ln in lines]
+    deck.write_text("\n".join(lines) + "\n")
+    out = run_deck("in.compression", d / "run", source_dir=d)
+    warned = re.search(r"WARNING: model hooke/bond: types (\d)-(\d): .*neighbour cut-off grows to ([0-9.]+)", out)
+    if scaled:
+        assert warned is None, warned
+    else:
+        assert warned and {warned.group(1), warned.group(2)} == {"1", "2"} and float(warned.group(3)) > 2.0
