@@ -4,8 +4,8 @@
 From one settled bed, the same load (default 35 C, 1.4 kPa) is run with one setting changed
 at a time: the time step (0.05 to near the stability limit, in sqrt(m/k)), the damping
 (restitution), the steady-state tolerance, the bonded rolling and twisting springs, the
-output (frames every 1000 steps); each run reports its final porosity, its time to steady
-state and its loop time. The finest run (dt 0.05, tolerance 0.001) is the reference; the
+walls' friction (frictionless walls and plate), the output (frames every 1000 steps); each run
+reports its final porosity, its time to steady state and its loop time. The finest run (dt 0.05, tolerance 0.001) is the reference; the
 recommendation is the cheapest setting of each kind within 0.005 porosity of it. Loop times
 are compared as ratios to the default run measured in the same call (the machine is shared).
 
@@ -33,6 +33,7 @@ VARIANTS: dict[str, dict] = {
     "restitution 0.2 (dt 0.08)": {"restitution": 0.2, "dt_factor": 0.08},
     "no bonded rolling or twisting springs": {"rolling_factor": 0.0, "twisting_factor": 0.0},
     "frames every 1000 steps": {"dump_every": 1000},
+    "frictionless walls and plate (wall type)": {"wall_friction": 0.0},
     "dt 0.11 and tolerance 0.004 (the cheapest of each kind together)": {"dt_factor": 0.11, "steady_tol": 0.004},
 }
 

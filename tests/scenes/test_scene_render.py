@@ -153,6 +153,20 @@ def test_bed_compression_load_and_no_load(bed_dir, tmp_path):
     assert ctx["dt2"] == pytest.approx(ctx["dt"] / math.sqrt(0.12))
 
 
+def test_bed_compression_wall_friction(bed_dir, tmp_path):
+    """Off by default: the walls' friction is mu x the temperature factor (the material's line
+    unchanged); wall_friction=0 makes the wall entries of fix m5 zero, the sub-particles' own mu stays."""
+    base, ctx = render_text("bed_compression", {"bed": str(bed_dir), "load": 1.4}, tmp_path / "a")
+    free, _ = render_text("bed_compression", {"bed": str(bed_dir), "load": 1.4, "wall_friction": 0}, tmp_path / "b")
+    m5 = lambda t: [l.split()[7:] for l in t.splitlines() if l.startswith("fix m5 ")]
+    mu = ctx["mat"].mu
+    for row in m5(base):
+        assert float(row[0]) == pytest.approx(mu) and float(row[1]) == pytest.approx(mu * 0.12)
+    for row in m5(free):
+        assert float(row[0]) == pytest.approx(mu) and [float(v) for v in row[1:]] == [0.0, 0.0, 0.0]
+    assert len(m5(free)) == len(m5(base)) >= 1
+
+
 def test_bed_compression_ramps_from_the_beds_own_set(tmp_path):
     """A bed settled at a softened set: no ramp when the load's temperature is the bed's,
     else ln f goes linearly from the bed's factor to the target's."""

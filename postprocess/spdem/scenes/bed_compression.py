@@ -43,6 +43,9 @@ class BedCompression(Scene):
         "dt_follows_factor": Param(True, "after the ramp the time step grows with the softened stiffness (1/sqrt f)", "bool"),
         "dump_final": Param(True, "write the final frame (pictures, Figures 9-10)", "bool"),
         "dump_every": Param(0, "a frame every this many steps of the loaded phase (movies; 0: none)", "int", nonneg=True),
+        "wall_friction": Param(None, "sliding friction of the sub-particles against the cylinder, the bottom and the plate "
+                                     "(default: the sub-particles' mu x the temperature factor; 0: frictionless walls, "
+                                     "no wall friction carrying the load)", nonneg=True),
     }
     defaults_override = {"temperature": 35.0, "restitution": BED_RESTITUTION}
     # the material the bed was made of: taken from the bed unless given (then it must agree)
@@ -120,7 +123,7 @@ class BedCompression(Scene):
             check_time=check * dt2,
             # on an output step too: a resumed run starts where the averages are computed
             restart_every=check * math.ceil(_steps(v["restart_time"], dt2) / check) if v["restart_time"] > 0 else 0,
-            wall_factor=f_t, dump_final=v["dump_final"], dump_every=v["dump_every"], inputs=inputs, skin=bctx["skin"], processors="* * 1",
+            wall_factor=f_t, wall_mu=v["wall_friction"], dump_final=v["dump_final"], dump_every=v["dump_every"], inputs=inputs, skin=bctx["skin"], processors="* * 1",
             t_ramp=nramp * dt1, template_n=bctx.get("template_n", bctx.get("nspheres")), nspheres=bctx.get("nspheres"),
         )
         if v["vel_max"] >= ctx["skin"] / (2 * dt2):
@@ -131,7 +134,8 @@ class BedCompression(Scene):
             ("temperature", (f"factor ramped from the bed's {g(f_b)} to {g(f_t)} over {nramp} steps ({g(v['ramp_time'])} s), ln f linear in time "
                              f"(= linear in T), then held; time step {g(dt1)} s in the ramp, {g(dt2)} s after") if nramp else
                             f"factor {g(f_t)} throughout (the bed was settled at this temperature's set: no ramp); time step {g(dt2)} s"),
-            ("walls", "cylinder and bottom (primitives); stiffness and friction at the target temperature's factor"),
+            ("walls", "cylinder and bottom (primitives); stiffness " + ("and friction at the target temperature's factor"
+                      if v["wall_friction"] is None else f"at the target temperature's factor, friction {g(v['wall_friction'])} (plate too)")),
             ("loading", (f"plate (plate.stl) laid on the highest sub-particle, loaded with {g(force)} N = {g(load)} kPa: it moves as a "
                          f"mass {g(plate_mass)} kg under the load and the bed's force, force-rate damping {g(v['plate_tau'])} s "
                          f"(fix mesh/surface/stress + move/mesh linear/variable)")
