@@ -13,6 +13,7 @@ import pytest
 
 from lmp import read_table
 from spdem.scenes import render
+from spdem.scenes.analysis import read_bed_load
 from spdem.scenes.pipeline import measure_agglomerate
 from spdem.scenes.runner import run_dir
 from spdem.scenes.spheres import read_spheres
@@ -264,6 +265,8 @@ def test_a_resumed_loaded_run_ends_at_max_time(small_bed, tmp_path):
     run(tmp_path)
     ref = read_table(tmp_path / "bed_compression.txt")
     assert ref["time_load"][-1] == pytest.approx(0.02, rel=0.05)
+    contact = read_bed_load(tmp_path)
+    assert contact["time_load"][0] == pytest.approx(0.0, abs=1e-6)
     (tmp_path / "done.json").unlink()
     r = run_dir(tmp_path, nprocs=1, timeout=600)
     assert r.ok and r.resumed, r.message
@@ -271,6 +274,9 @@ def test_a_resumed_loaded_run_ends_at_max_time(small_bed, tmp_path):
     assert len(t["step"]) > len(ref["step"]), "the resumed run appended rows"
     assert t["time_load"][-1] <= ref["time_load"][-1] * (1 + 1e-9), \
         f"resumed run ran to {t['time_load'][-1]:.4f} s of load, max_time 0.02"
+    # the curve still starts at contact (the resume prints its own LOAD_START, later in time)
+    again = read_bed_load(tmp_path)
+    assert again["time_load"][0] == pytest.approx(0.0, abs=1e-6) and again["porosity"][0] == contact["porosity"][0]
 
 
 TINY_BED = {"n_agg": 6, "cyl_radius": 0.012, "cyl_height": 0.06, "check_time": 0.002, "max_time": 0.2,

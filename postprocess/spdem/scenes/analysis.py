@@ -76,13 +76,20 @@ def _run_text(d: Path) -> str:
     return p.read_text(errors="replace") if p.is_file() else ""
 
 
-def _line(text: str, key: str) -> dict[str, str]:
-    """The last line starting with ``key`` as {word: next word}."""
+def _line(text: str, key: str, first: bool = False) -> dict[str, str]:
+    """The last (or first) line starting with ``key`` as {word: next word}."""
     found = [ln for ln in text.splitlines() if ln.startswith(key)]
     if not found:
         return {}
-    w = found[-1].split()
+    w = found[0 if first else -1].split()
     return {w[i]: w[i + 1] for i in range(1, len(w) - 1)}
+
+
+def _whole_log(d: Path) -> str:
+    """Everything the run printed, resumed attempts included: the runner appends each resumed
+    attempt's log to log.liggghts, while run.out holds the last attempt only."""
+    p = Path(d) / "log.liggghts"
+    return p.read_text(errors="replace") if p.is_file() else _run_text(d)
 
 
 def tensile_numbers(d: Path) -> dict[str, Any]:
@@ -131,9 +138,10 @@ def bed_numbers(d: Path) -> dict[str, Any]:
 
 def read_bed_load(d: Path) -> dict[str, np.ndarray]:
     """The loaded phase of a bed_compression run: its table with the time-zero row (the
-    deck's LOAD_START line: the bed as the load finds it) put first."""
+    deck's LOAD_START line: the bed as the load finds it) put first. A resumed run prints
+    LOAD_START again at its resume; the first one is the contact."""
     t = read_table(Path(d) / "bed_compression.txt")
-    start = _line(_run_text(Path(d)), "LOAD_START")
+    start = _line(_whole_log(Path(d)), "LOAD_START", first=True)
     if start and (not len(t["time_load"]) or t["time_load"][0] > float(start["time_load"])):
         row = {k: float(start[k]) if k in start else (0.0 if k.startswith("plate_force") else np.nan) for k in t}
         t = {k: np.concatenate([[row[k]], v]) for k, v in t.items()}
