@@ -9,6 +9,7 @@
 #   4. hard cases at full scale: the paper-scale tensile at the stability limit and at
 #      ten times the pulling speed
 #   6. PAPER_BED=1: the paper-scale bed to rest and one load (hours)
+#   7. ductile: issue 14's laws at the reduced scale (ductile tensile, compression, creep bed)
 # Results: results/validate/<case>/ (run directories) and results/validate/summary.md.
 # Each run directory is resumable: a finished run is skipped on the next call.
 set -euo pipefail
@@ -92,6 +93,26 @@ if [ -f "$BEDH/done.json" ]; then
     [ -d "$R" ] || $PY -m spdem.scenes render bed_compression --out "$R" "${sets[@]}" --run --timeout "${RESTART_AFTER:-240}" || true
     $PY -m spdem.scenes run "$R" --np 2 --timeout 20000 || echo "[validate] ${R##*/} FAILED"
     [ -f "$R/log.resume1.liggghts" ] || echo "[validate] ${R##*/}: finished before the timeout, nothing was resumed: lower RESTART_AFTER"
+  fi
+fi
+# issue 14 at the reduced scale (ONLY=ductile, about 20 min on 2 cores): the ductile tensile and
+# compression of set reduced5_ductile, and the creep bed at 35 C (Norton n = 2, tau0 1.2e-4 s, no
+# yield, e_max 0.5; docs/validation.md, "The loaded bed with creep") under 0.5, 1.4 and 2.8 kPa,
+# with its creep-off twin (tau0 1e6 s, from the same softened bed) that fixes the creep phase
+if selected ductile; then
+  DU=$OUT/ductile
+  run ductile_tensile tensile set=reduced5_ductile strain_max=0.7
+  run ductile_compression compression set=reduced5_ductile
+  NP=2 run ductile_bed bed_generation set=reduced5_ductile
+  CB=(--set temperature=35 --set creep_yield=0 --set creep_stress_exponent=2 --set creep_max_stretch=0.5
+      --set steady_tol=1e-9 --set max_time=0.1 --vary load=0.5,1.4,2.8 --jobs 2 --timeout 20000)
+  if [ -f "$OUT/ductile_bed/done.json" ]; then
+    $PY -m spdem.scenes sweep bed_compression --out "$DU/creep" --set "bed=$(realpath "$OUT/ductile_bed")" \
+      --set creep_time=1.2e-4 "${CB[@]}" || echo "[validate] ductile creep: some runs FAILED"
+    $PY -m spdem.scenes sweep bed_compression --out "$DU/creep_off" --set "bed=$(realpath "$DU/creep/ramp_temperature35")" \
+      --set creep_time=1e6 "${CB[@]}" || echo "[validate] ductile creep_off: some runs FAILED"
+    $PY benchmarks/creep_bed.py "$DU"/creep/temperature35_load{0.5,1.4,2.8} --rest "$DU"/creep_off/load{0.5,1.4,2.8} \
+      --plot "$DU/creep_bed.png" --md "$DU/creep_bed.md"
   fi
 fi
 # the paper-scale bed (68,000 sub-particles) settled, then one load at 35 C: hours on 2 cores,
