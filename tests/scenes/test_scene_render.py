@@ -167,6 +167,23 @@ def test_bed_compression_wall_friction(bed_dir, tmp_path):
     assert len(m5(free)) == len(m5(base)) >= 1
 
 
+def test_bed_compression_takes_a_named_set_over_the_beds(tmp_path):
+    """The material comes from the bed unless a set is named: a set other than the bed's gives
+    its own values (the creep law of reduced5_creep on a reduced5_ductile bed), the bed's own set
+    or none keeps the bed's."""
+    bed = tmp_path / "bed"
+    render("bed_generation", {"set": "reduced5_ductile"}, bed)
+    keys = ("creep_time", "creep_exponent", "creep_yield", "creep_stress_exponent")
+    _, other = render_text("bed_compression", {"bed": str(bed), "set": "reduced5_creep"}, tmp_path / "a")
+    assert [other["values"][k] for k in keys] == [0.002, 0.82, 0.0, 2.0]
+    for given in ({}, {"set": "reduced5_ductile"}):
+        _, same = render_text("bed_compression", {"bed": str(bed), **given}, tmp_path / "b")
+        assert [same["values"][k] for k in keys] == [0.002, -0.5, 0.15, 1.0]
+    # a value given by name still wins over the set's
+    _, mixed = render_text("bed_compression", {"bed": str(bed), "set": "reduced5_creep", "creep_yield": 0.1}, tmp_path / "c")
+    assert mixed["values"]["creep_yield"] == 0.1
+
+
 def test_bed_compression_ramps_from_the_beds_own_set(tmp_path):
     """A bed settled at a softened set: no ramp when the load's temperature is the bed's,
     else ln f goes linearly from the bed's factor to the target's."""

@@ -59,7 +59,14 @@ class BedCompression(Scene):
         man = Path(str(bed)) / "manifest.json" if bed else None
         if man is not None and man.is_file():
             bp = json.loads(man.read_text()).get("parameters", {})
-            given = {**{k: bp[k] for k in self.INHERITED if k in bp and bp[k] is not None and k not in given}, **given}
+            # a set named here that is not the bed's names the material: what it defines is not
+            # taken from the bed (else its creep law, say, would silently be the bed's)
+            own = set()
+            if given.get("set") is not None and str(given["set"]) != str(bp.get("set")):
+                from .psets import load_set
+                own = set(load_set(str(given["set"])).scene_values(self.name, set(self.all_params())))
+            given = {**{k: bp[k] for k in self.INHERITED
+                        if k in bp and bp[k] is not None and k not in given and k not in own}, **given}
         return super().resolve(given)
 
     def context(self, v, rundir=None):
