@@ -95,20 +95,24 @@ if [ -f "$BEDH/done.json" ]; then
     [ -f "$R/log.resume1.liggghts" ] || echo "[validate] ${R##*/}: finished before the timeout, nothing was resumed: lower RESTART_AFTER"
   fi
 fi
-# issue 14 at the reduced scale (ONLY=ductile, about 20 min on 2 cores): the ductile tensile and
-# compression of set reduced5_ductile, and the creep bed at 35 C (Norton n = 2, tau0 1.2e-4 s, no
-# yield, e_max 0.5; docs/validation.md, "The loaded bed with creep") under 0.5, 1.4 and 2.8 kPa,
-# with its creep-off twin (tau0 1e6 s, from the same softened bed) that fixes the creep phase
+# issue 14 at the reduced scale (ONLY=ductile, about 20 min on 2 cores): set reduced5_creep, one
+# creep law (Norton n = 2, no yield; docs/validation.md, "The loaded bed with creep") in the
+# ductile tensile test, the compression test and the creep bed at 35 C under 0.5, 1.4 and 2.8 kPa,
+# with its creep-off twin (tau0 1e6 s, from the same softened bed) that fixes the creep phase. The
+# bed settles with reduced5_ductile (its creep has a yield): without one the agglomerates would
+# creep under their own weight through the 0.1 s of settling, 50 creep times at this time scale
 if selected ductile; then
   DU=$OUT/ductile
-  run ductile_tensile tensile set=reduced5_ductile strain_max=0.7
-  run ductile_compression compression set=reduced5_ductile
-  NP=2 run ductile_bed bed_generation set=reduced5_ductile
-  CB=(--set temperature=35 --set creep_yield=0 --set creep_stress_exponent=2 --set creep_max_stretch=0.5
-      --set steady_tol=1e-9 --set max_time=0.1 --vary load=0.5,1.4,2.8 --jobs 2 --timeout 20000)
-  if [ -f "$OUT/ductile_bed/done.json" ]; then
-    $PY -m spdem.scenes sweep bed_compression --out "$DU/creep" --set "bed=$(realpath "$OUT/ductile_bed")" \
-      --set creep_time=1.2e-4 "${CB[@]}" || echo "[validate] ductile creep: some runs FAILED"
+  run ductile_tensile tensile set=reduced5_creep strain_max=0.7
+  run ductile_compression compression set=reduced5_creep
+  # DUCTILE_BED=dir: a settled reduced5_ductile bed to reuse (e.g. an earlier run's ductile_bed)
+  DB=${DUCTILE_BED:-$OUT/ductile_bed}
+  [ -n "${DUCTILE_BED:-}" ] || NP=2 run ductile_bed bed_generation set=reduced5_ductile
+  CB=(--set set=reduced5_creep --set temperature=35 --set creep_max_stretch=0.5 --set steady_tol=1e-9 --set max_time=0.1
+      --vary load=0.5,1.4,2.8 --jobs 2 --timeout 20000)
+  if [ -f "$DB/done.json" ]; then
+    $PY -m spdem.scenes sweep bed_compression --out "$DU/creep" --set "bed=$(realpath "$DB")" \
+      "${CB[@]}" || echo "[validate] ductile creep: some runs FAILED"
     $PY -m spdem.scenes sweep bed_compression --out "$DU/creep_off" --set "bed=$(realpath "$DU/creep/ramp_temperature35")" \
       --set creep_time=1e6 "${CB[@]}" || echo "[validate] ductile creep_off: some runs FAILED"
     $PY benchmarks/creep_bed.py "$DU"/creep/temperature35_load{0.5,1.4,2.8} --rest "$DU"/creep_off/load{0.5,1.4,2.8} \
