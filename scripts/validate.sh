@@ -113,9 +113,9 @@ if selected ductile; then
   if [ -f "$DB/done.json" ]; then
     $PY -m spdem.scenes sweep bed_compression --out "$DU/creep" --set "bed=$(realpath "$DB")" \
       "${CB[@]}" || echo "[validate] ductile creep: some runs FAILED"
-    $PY -m spdem.scenes sweep bed_compression --out "$DU/creep_off" --set "bed=$(realpath "$DU/creep/ramp_temperature35")" \
+    $PY -m spdem.scenes sweep bed_compression --out "$DU/creep_off" --set "bed=$(realpath "$DU/creep/ramp")" \
       --set creep_time=1e6 "${CB[@]}" || echo "[validate] ductile creep_off: some runs FAILED"
-    $PY benchmarks/creep_bed.py "$DU"/creep/temperature35_load{0.5,1.4,2.8} --rest "$DU"/creep_off/load{0.5,1.4,2.8} \
+    $PY benchmarks/creep_bed.py "$DU"/creep/load{0.5,1.4,2.8} --rest "$DU"/creep_off/load{0.5,1.4,2.8} \
       --plot "$DU/creep_bed.png" --md "$DU/creep_bed.md"
   fi
 fi
