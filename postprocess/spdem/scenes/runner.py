@@ -57,6 +57,10 @@ def mpi_prefix(nprocs: int, launcher: str = "mpirun", srun_mpi: str = "pmix") ->
 # instead of leaving orphaned ranks running; restart files written so far stay for a resume.
 _CHILDREN: set[subprocess.Popen] = set()
 _CHILDREN_LOCK = threading.Lock()
+# set once the runner is being stopped: a LIGGGHTS ended by SIGTERM may still exit with 0 (a
+# 1-rank run writes its forced restart file and exits cleanly), so no run that ends after this
+# is marked done, and no new run starts
+_STOPPING = threading.Event()
 
 
 def _end_group(proc: subprocess.Popen, grace: float = 10.0) -> None:
@@ -76,6 +80,7 @@ def _end_group(proc: subprocess.Popen, grace: float = 10.0) -> None:
 
 def end_children() -> None:
     """End every running child started by `run_process` (its whole process group)."""
+    _STOPPING.set()
     with _CHILDREN_LOCK:
         procs = list(_CHILDREN)
     for proc in procs:
@@ -173,6 +178,8 @@ def run_dir(rundir: str | Path, nprocs: int = 1, timeout: float | None = None, f
         return RunResult(rundir, 0, 0.0, skipped=True, message="finished before: skipped")
     if not Path(binary).is_file():
         raise SceneError("liggghts", f"{binary} does not exist: build it with 'make liggghts'")
+    if _STOPPING.is_set():
+        return RunResult(rundir, -15, 0.0, message="not started: the runner is being stopped")
     (rundir / "done.json").unlink(missing_ok=True)
     if force:   # run again from the start: old restart files must not be resumed
         for f in ("restart.a", "restart.b"):
@@ -196,6 +203,8 @@ def run_dir(rundir: str | Path, nprocs: int = 1, timeout: float | None = None, f
     except subprocess.TimeoutExpired:
         rc, msg = -9, f"timeout after {timeout:g} s (restart files, if any, let it resume)"
     wall = time.time() - t0
+    if _STOPPING.is_set() and rc == 0:
+        rc, msg = -15, "interrupted: the runner was stopped (restart files, if any, let it resume)"
     text = (rundir / "run.out").read_text(errors="replace") if (rundir / "run.out").is_file() else ""
     if resumed and (rundir / log).is_file():
         with open(rundir / "log.liggghts", "a") as fh:
@@ -321,17 +330,25 @@ def run_many(dirs: Iterable[Path], nprocs: int = 1, jobs: int = 1, timeout: floa
     results: list[RunResult] = []
     with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
         futs = {pool.submit(run_dir, d, nprocs, timeout): d for d in dirs}
-        for f in as_completed(futs):
-            d = futs[f]
-            try:
-                r = f.result()
-            except Exception as exc:  # noqa: BLE001 - report and go on
-                r = RunResult(d, 1, 0.0, message=f"{type(exc).__name__}: {exc}")
-            results.append(r)
-            if bar:
-                state = "skipped" if r.skipped else ("ok" if r.ok else "FAILED")
-                bar.set_postfix_str(f"{d.name}: {state}")
-                bar.update(1)
+        try:
+            for f in as_completed(futs):
+                d = futs[f]
+                try:
+                    r = f.result()
+                except Exception as exc:  # noqa: BLE001 - report and go on
+                    r = RunResult(d, 1, 0.0, message=f"{type(exc).__name__}: {exc}")
+                results.append(r)
+                if bar:
+                    state = "skipped" if r.skipped else ("ok" if r.ok else "FAILED")
+                    bar.set_postfix_str(f"{d.name}: {state}")
+                    bar.update(1)
+        except BaseException:
+            # SIGTERM (SystemExit from the handler) or Ctrl-C: the queued runs must not start
+            # while the pool winds down, and the running ones end with their process groups
+            for f in futs:
+                f.cancel()
+            end_children()
+            raise
     if bar:
         bar.close()
     order = {d: i for i, d in enumerate(dirs)}
