@@ -5,8 +5,9 @@ From one settled bed, the same load (default 35 C, 1.4 kPa) is run with one sett
 at a time: the time step (0.05 to near the stability limit, in sqrt(m/k)), the damping
 (restitution), the steady-state tolerance, the bonded rolling and twisting springs, the
 walls' friction (frictionless walls and plate), the output (frames every 1000 steps); each run
-reports its final porosity, its time to steady state and its loop time. The finest run (dt 0.05, tolerance 0.001) is the reference; the
-recommendation is the cheapest setting of each kind within 0.005 porosity of it. Loop times
+reports its final porosity, its time to steady state and its loop time. The finest run (dt 0.05,
+tolerance 0.001) is the reference; the recommendation is the cheapest setting of each kind
+within 0.005 porosity of it. Loop times
 are compared as ratios to the default run measured in the same call (the machine is shared).
 
 Usage: benchmarks/bed_accuracy.py --bed DIR [--temperature 35] [--load 1.4] [--out DIR]

@@ -8,9 +8,9 @@ different creep times compared on a common t/tau grid.
 The creep phase starts at --t-from, or, with --rest, where the bed without creep has come to
 rest: each creep-off run given (the same bed and loads with creep off) is at rest from the
 earliest time after which its porosity stays within --rest-tol (default 0.002, the
-bed_compression scene's steady-state tolerance); the creep phase starts at the latest of these. The bed's mechanical response to the
-load (elastic compression, rearrangement, the plate's bounce) is over by then, so what the fit
-sees is the creep alone.
+bed_compression scene's steady-state tolerance); the creep phase starts at the latest of these.
+The bed's mechanical response to the load (elastic compression, rearrangement, the plate's
+bounce) is over by then, so what the fit sees is the creep alone.
 
 Usage: benchmarks/creep_bed.py RUN [RUN ...] [--t-from 0.02 | --rest OFF_RUN [OFF_RUN ...]]
        [--tau RUN_A=TAU_A RUN_B=TAU_B] [--plot FILE.png] [--md FILE.md]
@@ -78,20 +78,20 @@ def main() -> int:
              "| run | load (kPa) | T (C) | porosity at contact | final | slope over the creep phase (1/s) | R^2 |",
              "|---|---|---|---|---|---|---|"]
     series = {}
-    slopes: dict[Path, tuple[float, float]] = {}
+    slopes: dict[float, float] = {}   # load (kPa) -> slope over the creep phase
     for d in args.runs:
         t = read_bed_load(d)
         man = json.loads((d / "manifest.json").read_text())
         slope, r2 = creep_fit(t["time_load"], t["porosity"], t_from)
         p = man["parameters"]
         series[d] = (t["time_load"], t["porosity"], p["load"])
-        slopes[d] = (p["load"], slope)
+        slopes.setdefault(p["load"], slope)
         lines.append(f"| {d.name} | {p['load']:g} | {p['temperature']:g} | {t['porosity'][0]:.4f} | {t['porosity'][-1]:.4f} | "
                      f"{slope:.4g} | {r2:.3f} |")
-    loads = sorted(set(l for l, _ in slopes.values()))
-    if len(loads) >= 2 and len(slopes) == len(loads):
-        by = {l: s for l, s in slopes.values()}
-        lines += ["", f"Rate ratio {loads[-1]:g} / {loads[0]:g} kPa over the creep phase: {by[loads[-1]] / by[loads[0]]:.2f}"]
+    loads = sorted(slopes)
+    if len(loads) >= 2 and len(slopes) == len(args.runs):   # one run per load: their ratio
+        lines += ["", f"Rate ratio {loads[-1]:g} / {loads[0]:g} kPa over the creep phase: "
+                      f"{slopes[loads[-1]] / slopes[loads[0]]:.2f}"]
     if args.tau:
         (a, ta), (b, tb) = (x.split("=", 1) for x in args.tau)
         ta, tb = float(ta), float(tb)

@@ -215,7 +215,7 @@ class Scene:
             restitution=v["restitution"], gamman=gamman, zeta=P.damping_ratio(v["restitution"]),
             rolling_factor=v["rolling_factor"], twisting_factor=v["twisting_factor"], shear_yield=v["shear_yield"],
             strength_weibull=v["strength_weibull"], strength_seed=v["strength_seed"], pair_laws=pair_laws(v),
-            seeds=seeds(v["seed"]), skin=0.2 * mat.r_sub, wall_factor=1.0,
+            seeds=seeds(v["seed"]), skin=0.2 * mat.r_sub, wall_factor=1.0, wall_mu=None,
             extra=dict(gravity=False, walls=False), effects_all=v["effects_all"], processors="",
             dt_crit=P.dt_limit(mat, f, P.damping_ratio(v["restitution"])),
             parameter_set=parameter_set_record(v),
