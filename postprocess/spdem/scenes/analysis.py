@@ -25,12 +25,15 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from spdem.targets import PAPER
+
+from .errors import SceneError
 
 
 def read_table(path: Path, series: bool = True) -> dict[str, np.ndarray]:
@@ -178,9 +181,10 @@ def _fmt(x: Any, unit: str = "", digits: int = 3) -> str:
     return f"{x:.{digits}g}{(' ' + unit) if unit else ''}"
 
 
-def _picture_frames(specimens: Path, work: Path, cases: list[dict], notes: list[str]) -> dict[str, Any]:
+def _picture_frames(specimens: Path, bed_dir: Path, cases: list[dict], notes: list[str]) -> dict[str, Any]:
     """The frames the report pictures (spdem.report_pictures): the decks' dumps at given strains
-    (``dump.<scene>_e<strain>``), the settled bed and each loaded run's final frame."""
+    (``dump.<scene>_e<strain>``), the settled bed (``bed_dir/bed.dump``) and each loaded run's
+    final frame."""
     from spdem.dump import read_dump
     found: dict[str, Any] = {"tensile_frames": [], "compression_frames": [], "settled_bed_frame": None,
                              "bed_final_frames": {}}
@@ -188,7 +192,7 @@ def _picture_frames(specimens: Path, work: Path, cases: list[dict], notes: list[
         for scene in ("tensile", "compression"):
             found[f"{scene}_frames"] = [(float(f.name.split("_e")[-1]), read_dump(f)[-1])
                                         for f in sorted((specimens / scene).glob(f"dump.{scene}_e*"))]
-        bed_dump = work / "bed_generation" / "bed.dump"
+        bed_dump = bed_dir / "bed.dump"
         if bed_dump.is_file():
             found["settled_bed_frame"] = read_dump(bed_dump)[-1]
         found["bed_final_frames"] = {(c["temperature"], c["load"]): read_dump(Path(c["dir"]) / "final.dump")[-1]
@@ -214,9 +218,35 @@ def _set_record(rundir: Path) -> dict | None:
     return json.loads(m.read_text()).get("context", {}).get("parameter_set")
 
 
-def postprocess(work: Path, out: Path, effects: dict | None = None, sets: dict | None = None) -> dict[str, Any]:
+def loaded_runs(folders: Sequence[Path]) -> list[dict[str, Any]]:
+    """The loaded bed runs (:func:`bed_case`) in ``folders`` (each a sweep folder: its run
+    directories, the ramps left out), in order of temperature and load. Two runs of one
+    temperature and load are refused, naming both (a report takes one point per pair)."""
+    cases: dict[tuple[float, float], dict[str, Any]] = {}
+    for folder in folders:
+        for d in sorted(Path(folder).glob("*")):
+            if d.name.startswith("ramp") or not d.is_dir():
+                continue
+            c = bed_case(d)
+            if not c:
+                continue
+            key = (c["temperature"], c["load"])
+            if key in cases:
+                raise SceneError("sweep", f"two loaded runs at {key[0]:g} C and {key[1]:g} kPa: {cases[key]['dir']} and {d}; "
+                                 "give one of them to the report")
+            cases[key] = c
+    return [cases[k] for k in sorted(cases)]
+
+
+def postprocess(work: Path, out: Path, effects: dict | None = None, sets: dict | None = None,
+                sweeps: Sequence[Path] = (), bed: Path | None = None,
+                title: str = "Sub-particle DEM demo (reduced scale): results against the paper") -> dict[str, Any]:
     """Numbers (beside the paper's, each marked fitted or predicted by the set that made it),
-    plots, pictures and the report of finished runs laid out as the demo's."""
+    plots, pictures and the report of finished runs laid out as the demo's.
+
+    The loaded runs are those of ``work/bed_compression`` and of every folder in ``sweeps``
+    (bed_compression sweep folders anywhere); the settled bed is ``bed`` (a bed_generation run
+    directory), by default ``work/bed_generation``."""
     from .calibrate import TARGETS, specimen_numbers
     work, out = Path(work), Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -238,17 +268,10 @@ def postprocess(work: Path, out: Path, effects: dict | None = None, sets: dict |
             results.setdefault(scale, {})["compression"] = cn["result"]
         scales[scale] = entry
     summary["scales"] = scales
-    bed = None
-    if (work / "bed_generation" / "bed.txt").is_file():
-        bed = bed_numbers(work / "bed_generation")
-        summary["bed"] = {**bed["numbers"], "set": _set_record(work / "bed_generation")}
-    cases = []
-    for d in sorted((work / "bed_compression").glob("*")):
-        if d.name.startswith("ramp"):
-            continue
-        c = bed_case(d)
-        if c:
-            cases.append(c)
+    bed_dir = Path(bed) if bed is not None else work / "bed_generation"
+    if (bed_dir / "bed.txt").is_file():
+        summary["bed"] = {**bed_numbers(bed_dir)["numbers"], "set": _set_record(bed_dir)}
+    cases = loaded_runs([work / "bed_compression", *map(Path, sweeps)])
     summary["bed_compression"] = [{k: v for k, v in c.items() if k not in ("table", "ramp")} for c in cases]
     if effects:
         summary["effects"] = {k: effects[k] for k in ("scene", "ratio_loop_time", "ratio_wall_time", "repeats", "note") if k in effects}
@@ -265,9 +288,9 @@ def postprocess(work: Path, out: Path, effects: dict | None = None, sets: dict |
     r = results.get(main, {}) if main else {}
     contents = FolderContents(tensile=r.get("tensile"), compression=r.get("compression"), bed_cases=bed_cases,
                               sources=[work],
-                              **_picture_frames(_scale_dirs(work).get(main, work) if main else work, work, cases, notes))
+                              **_picture_frames(_scale_dirs(work).get(main, work) if main else work, bed_dir, cases, notes))
     report = write_report(contents, out / "report", Conventions(steady_window=window, steady_tol=tol),
-                          title="Sub-particle DEM demo (reduced scale): results against the paper",
+                          title=title,
                           picture_dir=out / "pictures", notes=notes)
     pictures = sorted((out / "pictures").glob("*.png"))
     summary["report"] = str(report)
