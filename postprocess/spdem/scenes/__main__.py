@@ -314,8 +314,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("work", help="folder of run directories")
     p.add_argument("--out", required=True, help="results folder (summary.md, report/report.md, pictures/)")
     p.add_argument("--sweep", action="append", default=[], metavar="DIR",
-                   help="a bed_compression sweep folder whose loaded runs join the report (repeatable; "
-                        "one run per temperature and load)")
+                   help="a bed_compression sweep folder (or one loaded run directory) whose loaded runs join "
+                        "the report (repeatable; one run per temperature and load)")
     p.add_argument("--bed", metavar="DIR", help="the settled bed's bed_generation run directory "
                                                 "(default WORK/bed_generation)")
     p.add_argument("--title", help="the report's title")

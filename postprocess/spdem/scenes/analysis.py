@@ -220,11 +220,13 @@ def _set_record(rundir: Path) -> dict | None:
 
 def loaded_runs(folders: Sequence[Path]) -> list[dict[str, Any]]:
     """The loaded bed runs (:func:`bed_case`) in ``folders`` (each a sweep folder: its run
-    directories, the ramps left out), in order of temperature and load. Two runs of one
-    temperature and load are refused, naming both (a report takes one point per pair)."""
+    directories, the ramps left out; or one loaded run directory itself), in order of
+    temperature and load. Two runs of one temperature and load are refused, naming both (a
+    report takes one point per pair)."""
     cases: dict[tuple[float, float], dict[str, Any]] = {}
-    for folder in folders:
-        for d in sorted(Path(folder).glob("*")):
+    for folder in map(Path, folders):
+        runs = [folder] if (folder / "bed_compression.txt").is_file() else sorted(folder.glob("*"))
+        for d in runs:
             if d.name.startswith("ramp") or not d.is_dir():
                 continue
             c = bed_case(d)
