@@ -44,15 +44,21 @@ def wall_per_atom_step(model: str, n: int, steps: int, repeat: int, work: Path) 
 
 
 def instructions(model: str, n: int, steps: int, work: Path, binary: Path = LIGGGHTS,
-                 extra: str = "") -> int:
+                 extra: str = "", preamble: str = "") -> int:
+    """Instructions of one run; ``extra``: pair_style keywords, ``preamble``: commands before the
+    deck (e.g. ``neigh_modify every 20 check no``)."""
     nx, ny, nz = SHAPES[n]
     d = work / f"cg-{model}-{n}-{steps}"
     d.mkdir(parents=True, exist_ok=True)
     for f in DECKS.iterdir():
         (d / f.name).write_text(f.read_text())
+    deck = "kernel_block.in"
+    if preamble:
+        (d / "preamble_block.in").write_text(f"{preamble}\ninclude kernel_block.in\n")
+        deck = "preamble_block.in"
     cmd = ["valgrind", "--tool=callgrind", f"--callgrind-out-file={d}/cg.out", str(binary),
            "-var", "model", model, "-var", "nx", str(nx), "-var", "ny", str(ny), "-var", "nz", str(nz),
-           "-var", "steps", str(steps), *(["-var", "pair_extra", extra] if extra else []), "-in", "kernel_block.in"]
+           "-var", "steps", str(steps), *(["-var", "pair_extra", extra] if extra else []), "-in", deck]
     p = subprocess.run(cmd, cwd=d, capture_output=True, text=True, errors="replace")
     m = re.search(r"Collected : (\d+)", p.stderr)
     assert m, p.stderr[-2000:]

@@ -81,6 +81,8 @@ namespace ContactModels
         error->all(FLERR, "model hooke/bond bonds sub-particles to each other and cannot be used "
                           "on a fix wall/gran; give the wall 'model hooke/stiffness tangential history'");
       factor_name[0] = '\0';
+      reach.stretch = reach.formed = reach.full = reach.floor = reach.seen = 0.0;
+      reach.adaptive = false;
       h_state  = hsetup->add_history_value("bond_state", "0");
       h_shear  = hsetup->add_history_value("bond_shear_x", "1");
                  hsetup->add_history_value("bond_shear_y", "1");
@@ -221,9 +223,16 @@ namespace ContactModels
       // separation (1 + bondGap + stretch) * radsum; add 2 % of radsum, far more than
       // a pair moves in one step.
       if (opt.weibull_m > 0.0) stretch_max *= weibull_max_factor(opt.weibull_m);
-      // a crept bond may be up to (1 + max stretch) times its formed length before it breaks
+      // a crept bond may be up to (1 + max stretch) times its formed length before it breaks:
+      // the ghost cut-off and the first neighbour lists of a run are sized for that (reach.full);
+      // with creep on, the contact distance then follows the longest bond (adapt_reach)
       const double crept = opt.creep_time > 0.0 ? (1.0 + opt.bond_gap) * opt.creep_max_stretch : 0.0;
-      neighbor->register_contact_dist_factor(1.0 + opt.bond_gap + crept + stretch_max + 0.02);
+      reach.stretch = stretch_max + 0.02;
+      reach.formed = 1.0 + opt.bond_gap + reach.stretch;
+      reach.full = reach.formed + crept;
+      reach.floor = neighbor->contactDistanceFactor;   // neigh_modify's or another model's, before ours
+      reach.adaptive = opt.creep_time > 0.0;
+      neighbor->register_contact_dist_factor(reach.full);
       if (stretch_max > 1.0 && comm->me == 0) {
         // e.g. a wall type softened (K_N x f) with its R_NB left at 30 C: the wall never bonds,
         // but its pairs would size every neighbour list ("Neighbor list overflow")
@@ -231,7 +240,7 @@ namespace ContactModels
         snprintf(buf, sizeof(buf), "model hooke/bond: types %d-%d: bondNormalStrength / kn = %g m lets a bond stretch "
                  "%g (r_i + r_j) before it breaks, so the neighbour cut-off grows to %g (r_i + r_j); for types that never "
                  "bond (walls) give strengths scaled like their stiffness", imax, jmax, strength_n[imax][jmax] / k_n[imax][jmax],
-                 stretch_max, 1.0 + opt.bond_gap + crept + stretch_max + 0.02);
+                 stretch_max, reach.full);
         error->warning(FLERR, buf);
       }
 
@@ -282,6 +291,7 @@ namespace ContactModels
       pass.omega = atom->omega; pass.rmass = atom->rmass; pass.mass = atom->mass;
       pass.nlocal = atom->nlocal; pass.dt = update->dt;
       pass.intact = fix_intact->vector_atom;
+      reach.seen = reach.formed;
       if (!sidata.computeflag) return;
       forming = bond_form_until >= update->ntimestep;
       if (forming && neighbor->ago == 0 && fix_agglomerate) fix_agglomerate->do_forward_comm();
@@ -291,7 +301,7 @@ namespace ContactModels
       const int nlocal = atom->nlocal;
       for (int i = 0; i < nlocal; i++) intact[i] = 0.0;
     }
-    void endPass(SurfacesIntersectData&, ForceData&, ForceData&) {}
+    void endPass(SurfacesIntersectData&, ForceData&, ForceData&) { if (reach.adaptive) adapt_reach(); }
 
     // Touching pair: LIGGGHTS' pair loop and surface model have computed the
     // geometry and relative velocities already; use them.
@@ -379,6 +389,7 @@ namespace ContactModels
         if (h_length0 >= 0 && update_springs) creep(hist, g.r, c);
         state = bonded_law(hist, g, c, update_springs, f);
         if (state == BONDED) {
+          if (h_length0 >= 0) see_reach(hist[h_length] / d.radsum);
           if (update_state) count_intact(d.i, d.j);
           bond_moments(hist, g.en, pass.omega[d.i], pass.omega[d.j], c, rmin, update_springs, fi, fj);
         } else {
@@ -491,6 +502,36 @@ namespace ContactModels
         const double scale = (Fyt + relaxed(Ft - Fyt, Fst)) / Ft;
         shear[0] *= scale; shear[1] *= scale; shear[2] *= scale;
       }
+    }
+
+    // ------------------------------------------------------------------ reach (creep on)
+    // A crept bond of rest length L breaks at most at L + stretch (r_i + r_j): it needs the
+    // contact distance factor cdf >= L/(r_i + r_j) + stretch + 0.02 (the 0.02: a step's motion).
+    // Instead of the longest a bond may ever creep to, (1 + bondGap)(1 + bondCreepMaxStretch),
+    // which puts every pair within 3 (r_i + r_j) in the lists at a max stretch of 2, cdf follows
+    // the longest bond there is: after each pass it is set to that bond's need (reach.seen) plus
+    // a margin for the next step's creep (a step creeps a bond by less than 0.02 r_sum unless
+    // dt ~ tau), never below neigh_modify's value or above reach.full, and made the same on every
+    // rank (an atom that changes rank keeps its bonds). Each run starts from reach.full
+    // (register_contact_dist_factor in connectToProperties), so a restart's crept bonds are in
+    // the first lists. Pairs that are neither bonded nor touching carry no force, so the
+    // results do not depend on the lists' reach (tests/test_bond_creep_reach.py).
+    static double reach_margin() { return 0.05; }
+
+    HOOKE_BOND_HOT inline void see_reach(double length_ratio)
+    {
+      const double need = length_ratio + reach.stretch;
+      if (need > reach.seen) reach.seen = need;
+    }
+
+    void adapt_reach()
+    {
+      double cdf = fmax(reach.floor, fmin(reach.full, reach.seen + reach_margin()));
+      if (comm->nprocs > 1) {
+        double local = cdf;
+        MPI_Allreduce(&local, &cdf, 1, MPI_DOUBLE, MPI_MAX, world);
+      }
+      neighbor->contactDistanceFactor = cdf;
     }
 
     // ------------------------------------------------------------------ adhesion
@@ -701,6 +742,13 @@ namespace ContactModels
                  dt_crit_coeff(), damping_stability(), dt_crit(), zeta(), factor, update->dt, update->dt / dt_crit());
         if (screen) fputs(buf, screen);
         if (logfile) fputs(buf, logfile);
+        if (reach.adaptive) {
+          snprintf(buf, sizeof(buf), "model hooke/bond: contact distance factor %g (r_i + r_j) for this run's first lists; "
+                   "creep on: then it follows the longest bond, between %g and %g\n", neighbor->contactDistanceFactor,
+                   fmax(reach.floor, reach.formed + reach_margin()), reach.full);
+          if (screen) fputs(buf, screen);
+          if (logfile) fputs(buf, logfile);
+        }
       }
     }
 
@@ -770,6 +818,15 @@ namespace ContactModels
     // per-atom properties
     FixPropertyAtom *fix_agglomerate, *fix_broken, *fix_intact, *fix_broken_tension, *fix_broken_shear;
     FixPropertyAtom *fix_adhered;   // bonds formed by adhesion (bondAdhesion on)
+    // contact distance factor: the longest a bond may creep to and the one in use (creep on)
+    struct Reach {
+      double stretch;   // largest elastic stretch before a break + 0.02, per (r_i + r_j)
+      double formed;    // 1 + bondGap + stretch: a bond as formed
+      double full;      // formed + (1 + bondGap) bondCreepMaxStretch: registered at each run's start
+      double floor;     // the factor before ours was registered (neigh_modify, other models)
+      double seen;      // this pass: the largest need of a bond, L/(r_i + r_j) + stretch
+      bool adaptive;    // creep on: the factor follows the longest bond
+    } reach;
     // stability limit
     double m_min, kn_max, kt_max, gamma_over_sqrt_kn, zeta_base, dt_crit_base;
   };
