@@ -122,6 +122,8 @@ COMMON: dict[str, Param] = {
     "creep_stress_exponent": Param(1.0, "bond creep: Norton exponent n, rate (X/eta)(X/(w R_NB))^(n-1) of the force X "
                                         "beyond yield (bondCreepStressExponent; 1: linear)", positive=True),
     "creep_max_stretch": Param(0.2, "bond creep: a bond crept beyond (1 + this) of its formed length breaks (bondCreepMaxStretch)", positive=True),
+    "creep_min_length": Param(1.0, "bond creep: a rest length never creeps below this fraction of the formed length "
+                                   "(bondCreepMinLength; 1: compression does not creep)", positive=True),
     "adhesion": Param(False, "sub-particles of an agglomerate that touch again (necking, closing cracks) bond at r_i + r_j "
                              "(bondAdhesion)", "bool"),
     "adhesion_age": Param(0.0, "adhesion: after touching this long (s; adhesionAge)", nonneg=True, unit="s"),
@@ -235,6 +237,8 @@ class Scene:
         ctx.setdefault("restart_every", 0)
         if v["creep_stress_exponent"] < 1.0:
             raise SceneError("creep_stress_exponent", f"must be >= 1 (1: linear creep), got {v['creep_stress_exponent']:g}")
+        if v["creep_min_length"] > 1.0:
+            raise SceneError("creep_min_length", f"must be at most 1 (a fraction of the formed length), got {v['creep_min_length']:g}")
         if 0.0 < v["strength_weibull"] < 0.5:
             raise SceneError("strength_weibull", f"must be 0 (no scatter) or >= 0.5, got {v['strength_weibull']:g}")
         if v["creep_time"] > 0 and "bonds" in ctx["effects"]:
@@ -283,6 +287,8 @@ def pair_laws(v: dict[str, Any]) -> str:
                      f"bondCreepYield {g(v['creep_yield'])} bondCreepMaxStretch {g(v['creep_max_stretch'])}")
         if v["creep_stress_exponent"] != 1.0:
             words.append(f"bondCreepStressExponent {g(v['creep_stress_exponent'])}")
+        if v["creep_min_length"] != 1.0:
+            words.append(f"bondCreepMinLength {g(v['creep_min_length'])}")
     if v["adhesion"]:
         words.append(f"bondAdhesion on adhesionAge {g(v['adhesion_age'])} adhesionStrength {g(v['adhesion_strength'])}")
     return "".join(" " + w for w in words)
