@@ -184,6 +184,26 @@ def test_bed_compression_takes_a_named_set_over_the_beds(tmp_path):
     assert mixed["values"]["creep_yield"] == 0.1
 
 
+def test_a_law_cannot_be_switched_on_or_off_on_a_beds_restart(tmp_path):
+    """The bed's restart holds its laws' contact history (LIGGGHTS refuses another layout with
+    "different contact history model"): the render says which law and what to give instead."""
+    creep_bed, plain_bed = tmp_path / "creep_bed", tmp_path / "plain_bed"
+    render("bed_generation", {"set": "reduced5_creep"}, creep_bed)
+    render("bed_generation", {}, plain_bed)
+    with pytest.raises(SceneError, match="creep_time 1e6") as err:
+        render_text("bed_compression", {"bed": str(creep_bed), "creep_time": 0.0}, tmp_path / "a")
+    assert err.value.param == "creep_time"
+    with pytest.raises(SceneError) as err:
+        render_text("bed_compression", {"bed": str(creep_bed), "adhesion": False}, tmp_path / "b")
+    assert err.value.param == "adhesion"
+    with pytest.raises(SceneError, match="made with creep off") as err:
+        render_text("bed_compression", {"bed": str(plain_bed), "creep_time": 1e-3}, tmp_path / "c")
+    assert err.value.param == "creep_time"
+    # creep 'off' as the bed allows it: no flow within the run
+    _, ctx = render_text("bed_compression", {"bed": str(creep_bed), "creep_time": 1e6}, tmp_path / "d")
+    assert ctx["values"]["creep_time"] == 1e6
+
+
 def test_bed_compression_ramps_from_the_beds_own_set(tmp_path):
     """A bed settled at a softened set: no ramp when the load's temperature is the bed's,
     else ln f goes linearly from the bed's factor to the target's."""

@@ -85,6 +85,7 @@ class BedCompression(Scene):
         for k in ("scale", "sub_per_radius", "kt_ratio", "kn", "rnb", "rtb", "mu"):
             if bp.get(k) != v[k] and not (bp.get(k) is None and v[k] is None):
                 raise SceneError(k, f"{v[k]!r} differs from the bed's {bp.get(k)!r} ({man}); the bed fixes it")
+        check_history_layout(bp, v, man)
         bctx = bm["context"]
         f_t = ctx["factor"]
         # the ramp starts from the set the bed was settled at (30 C, f = 1, unless the bed
@@ -159,3 +160,31 @@ class BedCompression(Scene):
             ("restart", f"restart.a/b every {ctx['restart_every']} steps (resume)" if ctx["restart_every"] else "none"),
         ])
         return self.finish(ctx, v, check)
+
+
+def history_layout(p: dict[str, Any]) -> dict[str, bool]:
+    """The optional contact-history values hooke/bond keeps with these scene values: a strength
+    factor per bond (scatter or adhesion), the formed length (creep), the contact age (adhesion)."""
+    creep = float(p.get("creep_time") or 0.0) > 0.0
+    adhesion = bool(p.get("adhesion"))
+    scatter = float(p.get("strength_weibull") or 0.0) > 0.0
+    return {"strength_weibull": scatter or adhesion, "creep_time": creep, "adhesion": adhesion}
+
+
+def check_history_layout(bed: dict[str, Any], v: dict[str, Any], man: Path) -> None:
+    """A bed's restart holds the contact history of the laws it was made with, and LIGGGHTS
+    refuses another layout ("different contact history model"): say which law and what to do."""
+    had, want = history_layout(bed), history_layout(v)
+    for k in ("creep_time", "adhesion", "strength_weibull"):
+        if had[k] == want[k]:
+            continue
+        what = {"creep_time": "creep", "adhesion": "adhesion of new contacts",
+                "strength_weibull": "per-bond strength factors (strength scatter or adhesion)"}[k]
+        if had[k]:
+            hint = (" (to switch creep off on this bed give creep_time 1e6: no flow within the run)" if k == "creep_time"
+                    else f" (give the bed's {k} {bed.get(k)!r})")
+            raise SceneError(k, f"the bed ({man}) was made with {what} on: its restart's contact history holds that "
+                                f"law's values, which a run with it off cannot read{hint}")
+        raise SceneError(k, f"the bed ({man}) was made with {what} off: its restart has no history values for that law; "
+                            "settle a bed with it on (bed_generation with the same set) or run with it off")
+
