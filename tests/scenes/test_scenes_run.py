@@ -342,3 +342,25 @@ def test_everything_on_deck_costs_more(short_cylinder, tmp_path):
     full_out = sum(f.stat().st_size for f in (tmp_path / "everything_on").iterdir() if f.is_file())
     assert full_out > 2 * lean_out, (full_out, lean_out)
     assert json.loads((tmp_path / "effects.json").read_text())["ratio_wall_time"] == pytest.approx(res["ratio_wall_time"])
+
+
+def test_tensile_run_resumes_from_its_restart_files(tmp_path):
+    """restart_strain > 0: a long (ductile) tensile run writes restart.a/b and, interrupted,
+    resumes from the newer: the same bonds and the stress within round-off of the run made at
+    once (a restart changes the order of summation, not the physics); the ductile laws on
+    (adhesion needs the specimen's agglomerate id, which the restart keeps)."""
+    v = {"set": "reduced5_ductile", "strain_max": 0.03, "restart_strain": 0.01, "dump_strains": [0.0, 0.02]}
+    render("tensile", v, tmp_path)
+    run(tmp_path)
+    ref = read_table(tmp_path / "tensile.txt")
+    from spdem.scenes.runner import restart_file
+    assert restart_file(tmp_path) is not None
+    (tmp_path / "done.json").unlink()
+    r = run_dir(tmp_path, nprocs=1, timeout=600)
+    assert r.ok and r.resumed, r.message
+    from spdem.scenes.analysis import read_table as read_series
+    t = read_series(tmp_path / "tensile.txt")            # the resumed rows replace those after the restart
+    assert np.array_equal(t["step"], ref["step"])
+    assert np.array_equal(t["broken"], ref["broken"]) and np.array_equal(t["intact"], ref["intact"])
+    assert np.allclose(t["stress"], ref["stress"], rtol=0, atol=1e-3 * np.abs(ref["stress"]).max())
+    assert (tmp_path / "dump.tensile_e0.020").is_file()

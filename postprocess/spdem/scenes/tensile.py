@@ -23,6 +23,8 @@ class Tensile(Scene):
         "strain_max": Param(0.12, "run until this engineering strain", positive=True),
         "output_strain": Param(0.001, "table/thermo interval in strain", positive=True),
         "dump_strains": Param([0.0, 0.02, 0.05, 0.10], "strains at which a frame is written (pictures, Figure 4); empty: none", "floats", nonneg=True),
+        "restart_strain": Param(0.0, "restart files every this much strain, so that an interrupted run resumes "
+                                     "(long, ductile runs); 0: none", nonneg=True),
     }
 
     def context(self, v, rundir=None):
@@ -40,6 +42,8 @@ class Tensile(Scene):
         out_every = max(1, int(round(v["output_strain"] * L0 / (2 * vpull) / dt)))
         dumps = sorted(set(s for s in v["dump_strains"] if s <= v["strain_max"] + 1e-12))
         dump_steps = [int(round(s * L0 / (2 * vpull) / dt)) for s in dumps]
+        restart_every = (out_every * max(1, int(round(v["restart_strain"] * L0 / (2 * vpull) / dt / out_every)))
+                         if v["restart_strain"] > 0 else 0)
         half = 0.5 * L0 * (1 + v["strain_max"]) + 4 * mat.r_sub
         side = rmax + 4 * mat.r_sub
         ctx.update(
@@ -48,7 +52,7 @@ class Tensile(Scene):
             pull_speed=vpull, end_layer=v["end_layer"] * mat.r_sub, nsteps=nsteps,
             strain_max=v["strain_max"], out_every=out_every, dumps=list(zip(dumps, dump_steps)),
             inputs={"specimen.txt": sf.path}, template_coordination=sf.header.get("coordination"),
-            template_path=str(sf.path),
+            template_path=str(sf.path), restart_every=restart_every,
         )
         ctx["effects"] = OrderedDict([
             ("gravity", "none"),
@@ -59,7 +63,8 @@ class Tensile(Scene):
             ("damping", f"contact damping (restitution {g(v['restitution'])})"),
             ("outputs", f"table tensile.txt and thermo every {out_every} steps ({g(v['output_strain'])} strain): force on the ends, "
                         "length, strain, stress, broken bonds; frames at strains " + (", ".join(g(s) for s in dumps) or "none")),
-            ("restart", "none (short run)"),
+            ("restart", f"restart.a/b every {restart_every} steps ({g(v['restart_strain'])} strain; resume)"
+                        if restart_every else "none (short run)"),
         ])
         ctx = self.finish(ctx, v, out_every)
         if v["thermo_every"]:
