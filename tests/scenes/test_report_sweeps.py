@@ -64,5 +64,6 @@ def test_report_cli_takes_sweeps_from_anywhere(tmp_path, capsys):
     summary = json.loads((out / "summary.json").read_text())
     assert [(c["temperature"], c["load"]) for c in summary["bed_compression"]] == [(35, 1.4), (39, 1.4)]
     assert "paper scale" in Path(summary["report"]).read_text()
+    assert (out / "summary.md").read_text().startswith("# paper scale")
     assert main(["report", str(work), "--out", str(out), "--sweep", str(tmp_path / "nowhere")]) == 2
     assert "nowhere is not a directory" in capsys.readouterr().err

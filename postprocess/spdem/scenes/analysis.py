@@ -296,6 +296,7 @@ def postprocess(work: Path, out: Path, effects: dict | None = None, sets: dict |
                           picture_dir=out / "pictures", notes=notes)
     pictures = sorted((out / "pictures").glob("*.png"))
     summary["report"] = str(report)
+    summary["title"] = title
     summary["pictures"] = [str(p) for p in pictures]
     summary["notes"] = notes
     timing = out / "timing.json"
@@ -340,7 +341,7 @@ def _tolerance(t: dict) -> str:
 def summary_markdown(s: dict[str, Any], timing_file: Path | None = None) -> str:
     from spdem.targets import ACCEPTANCE
     scales = s.get("scales", {})
-    L = ["# Demo results beside the paper", "",
+    L = [f"# {s.get('title') or 'Demo results beside the paper'}", "",
          "Each number comes from the run it names, made with the parameter set it names; **fitted** means that set was fitted "
          "to that very number (its `fitted_to` list), **predicted** that it was not. Targets: the project's tolerances "
          "(`spdem.targets.ACCEPTANCE`).", ""]
