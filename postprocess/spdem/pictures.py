@@ -34,6 +34,7 @@ import numpy as np  # noqa: E402
 import pyvista as pv  # noqa: E402
 from tqdm import tqdm  # noqa: E402
 
+from .contacts import AGGLOMERATE_COLUMN, TOUCHING_COLUMN, touching_other_agglomerates  # noqa: E402
 from .dump import Frame  # noqa: E402
 from .errors import SpdemInputError  # noqa: E402
 from .picture_style import (  # noqa: E402
@@ -56,7 +57,6 @@ __all__ = [
     "draw_series",
 ]
 
-AGGLOMERATE_COLUMN = "f_agglomerateID"
 DEFAULT_STYLE = PictureStyle()
 StrPath = str | PathLike[str]
 
@@ -233,11 +233,14 @@ def draw_agglomerate_series(
     labels: Sequence[str] | None = None,
     style: PictureStyle | None = None,
     column: str = AGGLOMERATE_COLUMN,
+    show_contacts: bool = False,
 ) -> Path:
     """The agglomerate ``agglomerate_id`` from each frame, side by side (the paper's Figure 10).
 
-    Raises :class:`SpdemInputError` if a frame lacks ``column`` or holds no particle of
-    that agglomerate.
+    With ``show_contacts`` its sub-particles are coloured by whether they touch another
+    agglomerate (:func:`spdem.contacts.touching_other_agglomerates`): the contact patches, which flatten and
+    grow under load. Raises :class:`SpdemInputError` if a frame lacks ``column`` or holds no
+    particle of that agglomerate.
     """
     parts = []
     for f in frames:
@@ -246,6 +249,12 @@ def draw_agglomerate_series(
             raise SpdemInputError(
                 f"{f.describe()}: no particle with {column} = {agglomerate_id}", f.source or None, column=column
             )
-        parts.append(f.select(sel))
-    style = style or PictureStyle(color_by=column, window_size=(400, 400), view="front")
+        part = f.select(sel)
+        if show_contacts:
+            part.columns[TOUCHING_COLUMN] = touching_other_agglomerates(f, sel, column)
+        parts.append(part)
+    if style is None:
+        style = (PictureStyle(color_by=TOUCHING_COLUMN, categorical=False, cmap="coolwarm", clim=(0.0, 1.0),
+                              window_size=(400, 400), view="front") if show_contacts
+                 else PictureStyle(color_by=column, window_size=(400, 400), view="front"))
     return draw_panels(parts, out, labels, style, centre_each=True)

@@ -12,7 +12,7 @@ the same runs give the same pictures whatever the command:
 * Figure 9: per temperature, the final beds in order of load (the settled bed first when
   given), coloured by agglomerate;
 * Figure 10: per temperature, the agglomerate nearest the middle of the first of those
-  beds, taken from each of them.
+  beds, taken from each of them, its sub-particles that touch another agglomerate in red.
 
 Pictures need off-screen OpenGL (:func:`spdem.pictures.offscreen_available`); without it,
 or when one picture fails, the reason is added to ``notes`` and the others are still made.
@@ -27,11 +27,11 @@ from pathlib import Path
 import numpy as np
 
 from .bonds import BROKEN_BONDS_COLUMN
+from .contacts import AGGLOMERATE_COLUMN
 from .dump import Frame
 
 __all__ = ["SPECIMEN_STRAINS", "PictureFrames", "nearest_strains", "report_pictures"]
 
-AGGLOMERATE_COLUMN = "f_agglomerateID"
 # strains pictured (the paper's Figures 4 and 6)
 SPECIMEN_STRAINS: dict[str, tuple[float, ...]] = {"tensile": (0.0, 0.02, 0.05, 0.10), "compression": (0.0, 0.4)}
 _FIGURE = {"tensile": ("Tensile specimen", "Figure 4"), "compression": ("Compressed agglomerate", "Figure 6")}
@@ -103,8 +103,10 @@ def _beds(settled: Frame | None, finals: Mapping[tuple[float, float], Frame], pi
         pics.append((f"Final beds at {temp:g} C: {', '.join(labels)}, coloured by agglomerate (Figure 9)",
                      draw_panels(frames, pic_dir / f"bed_{temp:g}C.png", labels, style)))
         agg = pick_central_agglomerate(frames[0])
-        pics.append((f"Agglomerate {agg} (near the middle of the bed) at {temp:g} C: {', '.join(labels)} (Figure 10)",
-                     draw_agglomerate_series(frames, agg, pic_dir / f"agglomerate_{temp:g}C.png", labels)))
+        pics.append((f"Agglomerate {agg} (near the middle of the bed) at {temp:g} C: {', '.join(labels)} (Figure 10); "
+                     "red: sub-particles touching another agglomerate (the contact patches)",
+                     draw_agglomerate_series(frames, agg, pic_dir / f"agglomerate_{temp:g}C.png", labels,
+                                             show_contacts=True)))
     return pics
 
 

@@ -202,6 +202,21 @@ def _picture_frames(specimens: Path, bed_dir: Path, cases: list[dict], notes: li
     return found
 
 
+def _contact_patches(frames: dict[str, Any], cases: list[dict], summary: dict[str, Any], notes: list[str]) -> None:
+    """Sub-particles per agglomerate touching another agglomerate (spdem.contacts), in the settled
+    bed and at the end of each loaded run: the growth of the flat spots of the paper's Figure 10."""
+    from spdem.contacts import contact_patch_size
+    try:
+        if frames.get("settled_bed_frame") is not None and "bed" in summary:
+            summary["bed"]["contacts"] = contact_patch_size(frames["settled_bed_frame"])
+        finals = frames.get("bed_final_frames", {})
+        for c in cases:
+            f = finals.get((c["temperature"], c["load"]))
+            c["contacts"] = contact_patch_size(f) if f is not None else None
+    except Exception as exc:  # noqa: BLE001 - a dump without radius or ids costs this column only
+        notes.append(f"contact patches skipped: {type(exc).__name__}: {exc}")
+
+
 def _scale_dirs(work: Path) -> dict[str, Path]:
     """Specimen folders: work/reduced and work/paper (the demo), or work itself (tensile/ and
     compression/ directly in it)."""
@@ -288,9 +303,10 @@ def postprocess(work: Path, out: Path, effects: dict | None = None, sets: dict |
         window = max(json.loads((Path(c["dir"]) / "manifest.json").read_text())["parameters"]["steady_window"] for c in cases)
     tol = max((json.loads((Path(c["dir"]) / "manifest.json").read_text())["parameters"]["steady_tol"] for c in cases), default=1e-3)
     r = results.get(main, {}) if main else {}
+    frames = _picture_frames(_scale_dirs(work).get(main, work) if main else work, bed_dir, cases, notes)
+    _contact_patches(frames, cases, summary, notes)
     contents = FolderContents(tensile=r.get("tensile"), compression=r.get("compression"), bed_cases=bed_cases,
-                              sources=[work],
-                              **_picture_frames(_scale_dirs(work).get(main, work) if main else work, bed_dir, cases, notes))
+                              sources=[work], **frames)
     report = write_report(contents, out / "report", Conventions(steady_window=window, steady_tol=tol),
                           title=title,
                           picture_dir=out / "pictures", notes=notes)
@@ -372,16 +388,19 @@ def summary_markdown(s: dict[str, Any], timing_file: Path | None = None) -> str:
     if b:
         L += ["", f"Bed: {b['n_agg']} agglomerates x {b['atoms'] // max(1, b['n_agg'])} sub-particles, at rest after "
                   f"{b['settle_time']:.3f} s ({'at rest' if b['at_rest'] else 'NOT at rest'}); porosity with the mean of the "
-                  f"column tops as the surface {b.get('porosity_surface', float('nan')):.3f}."]
+                  f"column tops as the surface {b.get('porosity_surface', float('nan')):.3f}"
+                  + (f"; {b['contacts']:.2f} sub-particles per agglomerate touch another agglomerate" if b.get("contacts") else "")
+                  + "."]
     L += ["", "## Bed compression (nothing here was fitted: every number is predicted)", "",
           "| T (C) | factor | load (kPa) | porosity at contact | final porosity | steady | time under load (s) | "
-          "mean plate force / load | rms fluctuation / load | broken bonds |",
-          "|---|---|---|---|---|---|---|---|---|---|"]
+          "mean plate force / load | rms fluctuation / load | broken bonds | contact sub-particles per agglomerate |",
+          "|---|---|---|---|---|---|---|---|---|---|---|"]
     for cs in sorted(s.get("bed_compression", []), key=lambda x: (x["temperature"], x["load"])):
         mf = "-" if not cs.get("mean_force") else f"{cs['mean_force'] / cs['force']:.4f}"
         rf = "-" if not cs.get("force_rms") else f"{cs['force_rms'] / cs['force']:.2f}"
         L.append(f"| {cs['temperature']:g} | {cs['factor']:g} | {cs['load']:g} | {cs['initial']:.3f} | {cs['final']:.3f} | "
-                 f"{'yes' if cs['steady'] else 'no'} | {cs['time']:.3f} | {mf} | {rf} | {cs['broken']:g} |")
+                 f"{'yes' if cs['steady'] else 'no'} | {cs['time']:.3f} | {mf} | {rf} | {cs['broken']:g} | "
+                 f"{_fmt(cs.get('contacts'))} |")
     L += ["", "Paper: final porosity falls with load and temperature (Figure 11, trends only; no table in the text).", ""]
     if timing_file and Path(timing_file).is_file():
         tm = json.loads(Path(timing_file).read_text())

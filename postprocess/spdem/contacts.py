@@ -1,0 +1,43 @@
+"""Contacts between agglomerates in a bed frame: which sub-particles of an agglomerate touch
+another agglomerate (the contact patches, the flat spots of the paper's Figure 10) and how many
+per agglomerate (they grow as the bed is loaded and softened)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .dump import Frame
+
+__all__ = ["TOUCHING_COLUMN", "touching_other_agglomerates", "contact_patch_size"]
+
+AGGLOMERATE_COLUMN = "f_agglomerateID"
+TOUCHING_COLUMN = "touches_other_agglomerate"
+
+
+def touching_other_agglomerates(frame: Frame, selected: np.ndarray, column: str = AGGLOMERATE_COLUMN,
+                                tolerance: float = 1e-3) -> np.ndarray:
+    """1.0 for each selected particle that touches (centre distance below (r_i + r_j)(1 + tolerance))
+    a particle of another agglomerate, else 0.0: where an agglomerate bears on its neighbours
+    (the flat spots of the paper's Figure 10)."""
+    from scipy.spatial import cKDTree
+
+    x, r = frame.positions, frame.column("radius")
+    agg = np.rint(frame.column(column)).astype(np.int64)
+    idx = np.flatnonzero(selected)
+    tree = cKDTree(x)
+    reach = (r[idx] + r.max()) * (1 + tolerance)
+    touch = np.zeros(idx.size)
+    for k, (i, near) in enumerate(zip(idx, tree.query_ball_point(x[idx], reach))):
+        near = np.asarray(near, dtype=np.int64)
+        near = near[agg[near] != agg[i]]
+        if near.size and np.any(np.linalg.norm(x[near] - x[i], axis=1) < (r[i] + r[near]) * (1 + tolerance)):
+            touch[k] = 1.0
+    return touch
+
+
+def contact_patch_size(frame: Frame, column: str = AGGLOMERATE_COLUMN) -> float:
+    """Mean number of sub-particles per agglomerate that touch another agglomerate."""
+    agg = np.rint(frame.column(column)).astype(np.int64)
+    touch = touching_other_agglomerates(frame, np.ones(agg.size, dtype=bool), column)
+    ids = np.unique(agg)
+    return float(np.bincount(agg, weights=touch)[ids].mean())
