@@ -159,6 +159,33 @@ def test_bed_settles_at_rest_with_porosity_in_range(small_bed):
     assert len(np.unique(f["f_agglomerateID"])) == 10
 
 
+@pytest.mark.slow
+def test_bed_resumes_in_the_phase_it_was_in(small_bed, tmp_path):
+    """A bed interrupted in its final rest check (after the settling drag was removed) resumes
+    there: no drag again, the check at most final_time from where it began, and the same bed.
+    (Before: a resumed bed went through the drag phase again, and its loops counted their
+    chunks from the resume.)"""
+    import shutil
+    d = tmp_path / "bed"
+    shutil.copytree(small_bed, d)
+    ref_out = (small_bed / "run.out").read_text()
+    drag_off = words(ref_out, "DRAG_OFF")["time"]
+    phase = (d / "bed_phase.in").read_text()
+    assert "phase equal 2" in phase and "t_final" in phase
+    (d / "done.json").unlink()
+    r = run_dir(d, nprocs=1, timeout=600)
+    assert r.ok and r.resumed, r.message
+    out = (d / "run.out").read_text()
+    t = read_table(d / "bed.txt")                  # raw rows: the first run's, then the resumed run's
+    back = np.flatnonzero(np.diff(t["step"]) <= 0)
+    assert back.size == 1 and t["time"][back[0] + 1] > drag_off, "resumed in the final rest check"
+    assert "DRAG_OFF" not in out, "the drag was applied again after the resume"
+    assert "SETTLED at rest" in out
+    b, ref = words(out, "BED"), words(ref_out, "BED")
+    assert b["time"] <= drag_off + 0.02 + 1e-9, "the final check lasts final_time (0.02 s) from its start"
+    assert b["porosity"] == pytest.approx(ref["porosity"], abs=0.003)
+
+
 def test_bed_porosity_is_eq6_of_the_highest_top(liggghts, tmp_path):
     """Eq. 6 in the bed_generation deck on atoms placed by hand: 2 agglomerates' worth of
     sub-particles on a loose lattice (no two within bonding distance), one of them alone at

@@ -121,6 +121,7 @@ class BedGeneration(Scene):
             gravity=v["gravity"], ke_ratio=v["ke_ratio"], h_tol=v["h_tol"] * mat.r_sub, check_steps=check,
             max_checks=max(1, int(math.ceil(v["max_time"] / v["check_time"]))),
             final_checks=max(2, int(math.ceil(v["final_time"] / v["check_time"]))),
+            max_time=v["max_time"], final_time=v["final_time"],
             restart_every=_steps(v["restart_time"], dt) if v["restart_time"] > 0 else 0,
             cells=surface_cells(rc, cell), cell=cell, box=box, ntypes=2, bond_gap=_gap(v, sf),
             drag_time=v["drag_time"], drag_gamma=drag_gamma, drag_start=drag_start, fall_steps=_steps(drag_start, dt),
