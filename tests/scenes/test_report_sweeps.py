@@ -63,6 +63,7 @@ def test_report_cli_takes_sweeps_from_anywhere(tmp_path, capsys):
     assert rc == 0
     summary = json.loads((out / "summary.json").read_text())
     assert [(c["temperature"], c["load"]) for c in summary["bed_compression"]] == [(35, 1.4), (39, 1.4)]
+    assert all("contacts" in c for c in summary["bed_compression"])     # None: these runs have no final frame
     assert "paper scale" in Path(summary["report"]).read_text()
     assert (out / "summary.md").read_text().startswith("# paper scale")
     assert main(["report", str(work), "--out", str(out), "--sweep", str(tmp_path / "nowhere")]) == 2

@@ -289,7 +289,6 @@ def postprocess(work: Path, out: Path, effects: dict | None = None, sets: dict |
     if (bed_dir / "bed.txt").is_file():
         summary["bed"] = {**bed_numbers(bed_dir)["numbers"], "set": _set_record(bed_dir)}
     cases = loaded_runs([work / "bed_compression", *map(Path, sweeps)])
-    summary["bed_compression"] = [{k: v for k, v in c.items() if k not in ("table", "ramp")} for c in cases]
     if effects:
         summary["effects"] = {k: effects[k] for k in ("scene", "ratio_loop_time", "ratio_wall_time", "repeats", "note") if k in effects}
     # plots, pictures and the report: spdem's one report path (spdem.results_folder.write_report)
@@ -305,6 +304,7 @@ def postprocess(work: Path, out: Path, effects: dict | None = None, sets: dict |
     r = results.get(main, {}) if main else {}
     frames = _picture_frames(_scale_dirs(work).get(main, work) if main else work, bed_dir, cases, notes)
     _contact_patches(frames, cases, summary, notes)
+    summary["bed_compression"] = [{k: v for k, v in c.items() if k not in ("table", "ramp")} for c in cases]
     contents = FolderContents(tensile=r.get("tensile"), compression=r.get("compression"), bed_cases=bed_cases,
                               sources=[work], **frames)
     report = write_report(contents, out / "report", Conventions(steady_window=window, steady_tol=tol),
