@@ -11,7 +11,7 @@ from .dump import Frame
 __all__ = ["TOUCHING_COLUMN", "touching_other_agglomerates", "contact_patch_size"]
 
 AGGLOMERATE_COLUMN = "f_agglomerateID"
-TOUCHING_COLUMN = "touches_other_agglomerate"
+TOUCHING_COLUMN = "contact"   # 1: touches another agglomerate (the picture's colour bar title)
 
 
 def touching_other_agglomerates(frame: Frame, selected: np.ndarray, column: str = AGGLOMERATE_COLUMN,
