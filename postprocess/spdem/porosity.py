@@ -52,12 +52,17 @@ class PorosityCase:
     """One loaded-bed run: porosity against time at one temperature and load.
 
     ``temperature`` in degrees C, ``load`` in kPa (the paper's units), ``time`` in s.
+    ``stopped_steady``: the run's own verdict where it stopped on a steady-state test (a scene
+    deck's STEADY line); then the Figure 11 table takes that verdict and the last porosity, so
+    that it says what the run's table says. ``None``: decided from the curve
+    (:func:`porosity_vs_load`).
     """
 
     temperature: float
     load: float
     time: np.ndarray
     porosity: np.ndarray
+    stopped_steady: bool | None = None
 
 
 @dataclass(frozen=True)
@@ -85,11 +90,17 @@ def porosity_vs_load(
     """Final porosity per load for each temperature (the paper's Figure 11).
 
     Each case's final value is found with :func:`spdem.steady_state.steady_state`
-    (``window`` in s, ``tol`` absolute in porosity units unless ``relative``). Returns
-    ``{temperature: rows sorted by load}``, temperatures ascending.
+    (``window`` in s, ``tol`` absolute in porosity units unless ``relative``), unless the case
+    carries the run's own verdict (``stopped_steady``): then its last porosity and that verdict.
+    Returns ``{temperature: rows sorted by load}``, temperatures ascending.
     """
     table: dict[float, list[PorosityRow]] = {}
     for case in cases:
+        if case.stopped_steady is not None:
+            row = PorosityRow(case.temperature, case.load, float(case.porosity[0]), float(case.porosity[-1]),
+                              case.stopped_steady, float(case.time[-1]) if case.stopped_steady else None)
+            table.setdefault(case.temperature, []).append(row)
+            continue
         ss = steady_state(case.time, case.porosity, window, tol, relative)
         if ss is not None:
             row = PorosityRow(case.temperature, case.load, float(case.porosity[0]), ss.final_value, True, ss.time)

@@ -178,3 +178,15 @@ def test_porosity_vs_load_table() -> None:
     creep = table[37][1]
     assert not creep.steady and creep.steady_time is None
     assert creep.final == pytest.approx(0.41 - 0.05 * 1.9, abs=1e-4)  # mean of the last 0.2 s
+
+
+def test_a_runs_own_steady_verdict_and_last_value_make_its_figure_11_row() -> None:
+    """A scene run that stopped on its deck's steady test: the table says what the run says
+    (verdict and last porosity), not a second test on the curve."""
+    t = np.linspace(0.0, 0.05, 11)
+    wobbly = 0.39 + 0.002 * (-1) ** np.arange(t.size)          # range 0.004 > tol: not steady by the curve
+    by_curve = porosity_vs_load([PorosityCase(35, 2.8, t, wobbly)], window=0.02, tol=0.002)[35][0]
+    by_run = porosity_vs_load([PorosityCase(35, 2.8, t, wobbly, stopped_steady=True)], window=0.02, tol=0.002)[35][0]
+    assert not by_curve.steady and by_run.steady
+    assert by_run.final == wobbly[-1] and by_run.steady_time == t[-1]
+

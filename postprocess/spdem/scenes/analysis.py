@@ -294,7 +294,8 @@ def postprocess(work: Path, out: Path, effects: dict | None = None, sets: dict |
     # plots, pictures and the report: spdem's one report path (spdem.results_folder.write_report)
     from spdem.porosity import PorosityCase
     from spdem.results_folder import Conventions, FolderContents, write_report
-    bed_cases = [PorosityCase(c["temperature"], c["load"], c["table"]["time_load"], c["table"]["porosity"]) for c in cases
+    bed_cases = [PorosityCase(c["temperature"], c["load"], c["table"]["time_load"], c["table"]["porosity"],
+                              stopped_steady=c["steady"]) for c in cases
                  if len(c["table"]["time_load"]) >= 2]
     main = "reduced" if "reduced" in results else next(iter(results), None)
     window = None
