@@ -39,6 +39,9 @@ def test_loaded_runs_merges_sweep_folders_and_skips_ramps(tmp_path):
     fake_loaded_run(tmp_path / "b" / "load0.5_temperature37", 37, 0.5, 0.40)
     fake_loaded_run(tmp_path / "b" / "load0.1_temperature37", 37, 0.1, 0.42)
     one = fake_loaded_run(tmp_path / "one_run", 39, 1.0, 0.39)          # a run directory itself
+    started = fake_loaded_run(tmp_path / "b" / "load2.8_temperature37", 37, 2.8, 0.40)
+    (started / "bed_compression.txt").write_text(COLUMNS + "\n")        # just started: no row yet
+    (started / "log.liggghts").write_text("")
     cases = loaded_runs([tmp_path / "a", tmp_path / "b", tmp_path / "missing", one])
     assert [(c["temperature"], c["load"]) for c in cases] == [(35, 0.5), (37, 0.1), (37, 0.5), (39, 1.0)]
     assert cases[0]["final"] == pytest.approx(0.41, abs=1e-3) and cases[0]["initial"] == pytest.approx(0.43)

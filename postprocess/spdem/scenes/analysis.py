@@ -157,6 +157,8 @@ def bed_case(d: Path) -> dict[str, Any] | None:
     man = json.loads((d / "manifest.json").read_text())
     p = man["parameters"]
     t = read_bed_load(d)
+    if not len(t["porosity"]):
+        return None                       # just started: nothing to report yet
     text = _run_text(d)
     ramp = read_table(d / "ramp.txt") if (d / "ramp.txt").is_file() else None
     steady = "STEADY porosity stopped changing" in text
