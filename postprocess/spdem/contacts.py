@@ -23,16 +23,13 @@ def touching_other_agglomerates(frame: Frame, selected: np.ndarray, column: str 
 
     x, r = frame.positions, frame.column("radius")
     agg = np.rint(frame.column(column)).astype(np.int64)
-    idx = np.flatnonzero(selected)
-    tree = cKDTree(x)
-    reach = (r[idx] + r.max()) * (1 + tolerance)
-    touch = np.zeros(idx.size)
-    for k, (i, near) in enumerate(zip(idx, tree.query_ball_point(x[idx], reach))):
-        near = np.asarray(near, dtype=np.int64)
-        near = near[agg[near] != agg[i]]
-        if near.size and np.any(np.linalg.norm(x[near] - x[i], axis=1) < (r[i] + r[near]) * (1 + tolerance)):
-            touch[k] = 1.0
-    return touch
+    pairs = cKDTree(x).query_pairs(2 * r.max() * (1 + tolerance), output_type="ndarray")
+    i, j = pairs[:, 0], pairs[:, 1]
+    touching = (agg[i] != agg[j]) & (np.linalg.norm(x[i] - x[j], axis=1) < (r[i] + r[j]) * (1 + tolerance))
+    touch = np.zeros(len(x))
+    touch[i[touching]] = 1.0
+    touch[j[touching]] = 1.0
+    return touch[np.asarray(selected)]
 
 
 def contact_patch_size(frame: Frame, column: str = AGGLOMERATE_COLUMN) -> float:
