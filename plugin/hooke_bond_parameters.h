@@ -152,7 +152,7 @@ inline const NumberSpec &number_spec(int k)
     { "bondCreepMinLength",      1.0,   0.0,     true,  "> 0 and <= 1 (a fraction of the bond's formed length)" },
     { "bondCreepStressExponent", 1.0,   1.0,     false, ">= 1 (Norton exponent n of the creep rate; 1: linear)" },
     { "adhesionAge",             0.0,   0.0,     false, ">= 0 (s)" },
-    { "adhesionStrength",        0.5,   0.0,     false, ">= 0 (a fraction of R_NB and R_TB)" },
+    { "adhesionStrength",        0.5,   0.0,     true,  "> 0 (a fraction of R_NB and R_TB)" },
   };
   return table[k];
 }

@@ -386,6 +386,7 @@ namespace ContactModels
 
       PairForce f;
       if (state == BONDED) {
+        if (update_state) adopt_appended(hist, d);
         if (h_length0 >= 0 && update_springs) creep(hist, g.r, c);
         state = bonded_law(hist, g, c, update_springs, f);
         if (state == BONDED) {
@@ -419,14 +420,29 @@ namespace ContactModels
     {
       const double radsum = d.radsum;
       hist[h_state] = BONDED;
-      if (h_strength >= 0)
-        hist[h_strength] = opt.weibull_m > 0.0 ?
-          HookeBond::bond_strength_factor(atom->tag[d.i], atom->tag[d.j], opt.weibull_m, opt.strength_seed) : 1.0;
+      if (h_strength >= 0) hist[h_strength] = drawn_strength(d);
       hist[h_length] = opt.reference_formation ? r : radsum;
       if (h_length0 >= 0) hist[h_length0] = hist[h_length];
       for (int k = 0; k < 3; k++) hist[h_shear + k] = hist[h_roll + k] = 0.0;
       hist[h_twist] = 0.0;
       return BONDED;
+    }
+
+    // The bond's strength factor: 1, or (scatter on) drawn from the two atom ids and the seed.
+    inline double drawn_strength(const SurfacesCloseData & d) const
+    {
+      return opt.weibull_m > 0.0 ?
+        HookeBond::bond_strength_factor(atom->tag[d.i], atom->tag[d.j], opt.weibull_m, opt.strength_seed) : 1.0;
+    }
+
+    // A bond of a restart made with a law off, read with it on: LIGGGHTS (patch 0004) sets
+    // the values the law appended to 0 (a value no bond has); give them what the bond's
+    // formation would have: its strength factor and, its rest length not having crept, that
+    // length as the formed one.
+    HOOKE_BOND_HOT inline void adopt_appended(double *hist, const SurfacesCloseData & d) const
+    {
+      if (h_strength >= 0 && hist[h_strength] == 0.0) hist[h_strength] = drawn_strength(d);
+      if (h_length0 >= 0 && hist[h_length0] == 0.0) hist[h_length0] = hist[h_length];
     }
 
     HOOKE_BOND_HOT inline Coefficients coefficients(int itype, int jtype, double meff) const
@@ -553,9 +569,7 @@ namespace ContactModels
       if (h_length0 >= 0) hist[h_length0] = d.radsum;
       for (int k = 0; k < 3; k++) hist[h_shear + k] = hist[h_roll + k] = 0.0;
       hist[h_twist] = 0.0;
-      const double w = opt.weibull_m > 0.0 ?
-        HookeBond::bond_strength_factor(atom->tag[d.i], atom->tag[d.j], opt.weibull_m, opt.strength_seed) : 1.0;
-      hist[h_strength] = opt.adhesion_strength * w;
+      hist[h_strength] = opt.adhesion_strength * drawn_strength(d);
       hist[h_age] = 0.0;
       count(fix_adhered, d.i, d.j);
       return BONDED;

@@ -82,3 +82,27 @@ def test_a_bond_crept_beyond_its_largest_stretch_breaks(liggghts: Path, tmp_path
     broke = np.flatnonzero(t["fx"] == 0.0)
     assert broke.size, "the crept bond broke"
     assert t["gap"][broke[0] - 1] == pytest.approx(0.1 * 1.1e-3 + 1.5 / KN, rel=0.02)
+
+
+@pytest.mark.parametrize("laws", ["bondCreepTime 1e-3 bondCreepYield 0.5 bondCreepMaxStretch 0.1",
+                                  "bondCreepTime 1e-3 bondCreepYield 0.5 bondCreepMaxStretch 0.1 bondAdhesion on"])
+def test_creep_switched_on_at_a_restart_made_without_it(liggghts: Path, tmp_path: Path, laws: str) -> None:
+    """A pair loaded without creep, its restart read with creep (and adhesion) on: LIGGGHTS
+    (patch 0004) appends the laws' history values as 0 and hooke/bond gives the bond its
+    formation's values (strength factor 1, formed length = its uncrept rest length), so it
+    creeps at (F - F_y)/eta from the restart and breaks at 1.1 times its formed length (a
+    formed length left at 0 would break it at once, a strength factor left at 0 too)."""
+    force = 1.5
+    run_deck("pair_creep.in", tmp_path, {"Fpull": force, "gn": GN, "write": 5000, "pair_extra": ""})
+    out = run_deck("pair_creep_continue.in", tmp_path, {"Fpull": force, "gn": GN, "steps": 200000, "pair_extra": laws})
+    assert "start at 0 (the model must have appended them)" in out
+    t = read_table(tmp_path / "creep.txt")
+    held = t["fx"] != 0.0
+    after = (t["step"] > 6000) & held
+    assert after.sum() > 100, "the bond holds after the restart"
+    time = t["step"] * 1.0e-7
+    rate = float(np.polyfit(time[after], t["gap"][after], 1)[0])
+    assert rate == pytest.approx((force - YIELD * RNB) / (TAU * KN), rel=0.01)
+    broke = np.flatnonzero(~held & (t["step"] > 5000))
+    assert broke.size, "the crept bond broke at its largest stretch"
+    assert t["gap"][broke[0] - 1] == pytest.approx(0.1 * 1.1e-3 + force / KN, rel=0.02)

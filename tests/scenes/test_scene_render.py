@@ -184,21 +184,28 @@ def test_bed_compression_takes_a_named_set_over_the_beds(tmp_path):
     assert mixed["values"]["creep_yield"] == 0.1
 
 
-def test_a_law_cannot_be_switched_on_or_off_on_a_beds_restart(tmp_path):
-    """The bed's restart holds its laws' contact history (LIGGGHTS refuses another layout with
-    "different contact history model"): the render says which law and what to give instead."""
-    creep_bed, plain_bed = tmp_path / "creep_bed", tmp_path / "plain_bed"
+def test_a_law_switched_on_a_beds_restart_only_by_appending(tmp_path):
+    """The bed's restart holds its laws' contact history. LIGGGHTS (patch 0004) reads it into a
+    layout that appends values (a law switched on from the load on, tests/test_bond_creep.py);
+    a law switched off, or on before values the restart has, cannot be read: the render says
+    which law and what to give instead."""
+    creep_bed, plain_bed, adhesion_only = tmp_path / "creep_bed", tmp_path / "plain_bed", tmp_path / "adhesion_only"
     render("bed_generation", {"set": "reduced5_creep"}, creep_bed)
-    render("bed_generation", {}, plain_bed)
+    render("bed_generation", {"set": "reduced5"}, plain_bed)
+    render("bed_generation", {"set": "reduced5", "adhesion": True}, adhesion_only)
+    # on a bed without the laws: creep and adhesion switched on (their values appended)
+    _, on = render_text("bed_compression", {"bed": str(plain_bed), "creep_time": 0.002, "adhesion": True}, tmp_path / "on")
+    assert on["values"]["creep_time"] == 0.002 and on["values"]["adhesion"]
+    # creep's formed length comes before the contact age an adhesion bed holds: refused
+    with pytest.raises(SceneError, match="can only gain values at the end") as err:
+        render_text("bed_compression", {"bed": str(adhesion_only), "creep_time": 1e-3}, tmp_path / "e")
+    assert err.value.param == "creep_time"
     with pytest.raises(SceneError, match="creep_time 1e6") as err:
         render_text("bed_compression", {"bed": str(creep_bed), "creep_time": 0.0}, tmp_path / "a")
     assert err.value.param == "creep_time"
     with pytest.raises(SceneError) as err:
         render_text("bed_compression", {"bed": str(creep_bed), "adhesion": False}, tmp_path / "b")
     assert err.value.param == "adhesion"
-    with pytest.raises(SceneError, match="made with creep off") as err:
-        render_text("bed_compression", {"bed": str(plain_bed), "creep_time": 1e-3}, tmp_path / "c")
-    assert err.value.param == "creep_time"
     # creep 'off' as the bed allows it: no flow within the run
     _, ctx = render_text("bed_compression", {"bed": str(creep_bed), "creep_time": 1e6}, tmp_path / "d")
     assert ctx["values"]["creep_time"] == 1e6

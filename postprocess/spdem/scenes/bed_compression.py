@@ -172,19 +172,25 @@ def history_layout(p: dict[str, Any]) -> dict[str, bool]:
 
 
 def check_history_layout(bed: dict[str, Any], v: dict[str, Any], man: Path) -> None:
-    """A bed's restart holds the contact history of the laws it was made with, and LIGGGHTS
-    refuses another layout ("different contact history model"): say which law and what to do."""
+    """A bed's restart holds the contact history of the laws it was made with. LIGGGHTS (with
+    patch 0004) reads it into a layout that only appends values, which hooke/bond then sets as
+    the bond's formation would have (a law switched on from the load on); any other change it
+    cannot read: say which law and what to do."""
     had, want = history_layout(bed), history_layout(v)
-    for k in ("creep_time", "adhesion", "strength_weibull"):
-        if had[k] == want[k]:
-            continue
-        what = {"creep_time": "creep", "adhesion": "adhesion of new contacts",
-                "strength_weibull": "per-bond strength factors (strength scatter or adhesion)"}[k]
-        if had[k]:
+    order = ("strength_weibull", "creep_time", "adhesion")   # hooke/bond appends its values in this order
+    had_l, want_l = [k for k in order if had[k]], [k for k in order if want[k]]
+    if want_l[:len(had_l)] == had_l:
+        return
+    what = {"creep_time": "creep", "adhesion": "adhesion of new contacts",
+            "strength_weibull": "per-bond strength factors (strength scatter or adhesion)"}
+    for k in order:
+        if had[k] and not want[k]:
             hint = (" (to switch creep off on this bed give creep_time 1e6: no flow within the run)" if k == "creep_time"
                     else f" (give the bed's {k} {bed.get(k)!r})")
-            raise SceneError(k, f"the bed ({man}) was made with {what} on: its restart's contact history holds that "
+            raise SceneError(k, f"the bed ({man}) was made with {what[k]} on: its restart's contact history holds that "
                                 f"law's values, which a run with it off cannot read{hint}")
-        raise SceneError(k, f"the bed ({man}) was made with {what} off: its restart has no history values for that law; "
-                            "settle a bed with it on (bed_generation with the same set) or run with it off")
-
+    k = next(k for k in order if want[k] and not had[k] and any(had[x] for x in order[order.index(k) + 1:]))
+    later = [what[x] for x in order[order.index(k) + 1:] if had[x]]
+    raise SceneError(k, f"the bed ({man}) was made with {what[k]} off and {', '.join(later)} on: {what[k]}'s history "
+                        "values come before those, and a restart can only gain values at the end; settle a bed with "
+                        "it on (bed_generation with the same set) or run with it off")

@@ -245,8 +245,36 @@ def fit_envelope(resolution: float, work: Path, target: float, log: Callable[[st
     points = [(0.0, porosity_at(0.0)), (0.3, porosity_at(0.3))]
     (e0, p0), (e1, p1) = points
     e = float(np.clip(e0 + (target - p0) * (e1 - e0) / (p1 - p0), -0.5, 1.0))
-    points.append((e, porosity_at(round(e, 4))))
-    return round(e, 4), points
+    e_built = buildable_envelope(sv["scale"], spr, round(e, 4))
+    if e_built != round(e, 4):
+        log(f"envelope {e:.4f} (interpolated for porosity {target:g}) cannot be built: its interior does not fit "
+            f"inside the shell; using the nearest that can, {e_built:g}")
+    points.append((e_built, porosity_at(e_built)))
+    return e_built, points
+
+
+def buildable_envelope(scale: str, sub_per_radius: float | None, e: float, steps: int = 6) -> float:
+    """``e`` if all the smooth templates can be built with tops at R + e r_i; else the
+    buildable offset nearest to it between e and 0 (bisection; a negative offset shrinks the
+    shell until the interior sub-particles no longer fit inside it)."""
+    import tempfile
+    from .pipeline import make_smooth_templates
+
+    def ok(x: float) -> bool:
+        with tempfile.TemporaryDirectory() as tmp:
+            try:
+                make_smooth_templates(scale, sub_per_radius, install=False, out=Path(tmp), envelope=x)
+            except SceneError:
+                return False
+        return True
+
+    if ok(e):
+        return e
+    good, bad = 0.0, e
+    for _ in range(steps):
+        mid = round(0.5 * (good + bad), 4)
+        good, bad = (mid, bad) if ok(mid) else (good, mid)
+    return good
 
 
 # --------------------------------------------------------------------------- the study

@@ -127,7 +127,7 @@ COMMON: dict[str, Param] = {
     "adhesion": Param(False, "sub-particles of an agglomerate that touch again (necking, closing cracks) bond at r_i + r_j "
                              "(bondAdhesion)", "bool"),
     "adhesion_age": Param(0.0, "adhesion: after touching this long (s; adhesionAge)", nonneg=True, unit="s"),
-    "adhesion_strength": Param(0.5, "adhesion: the new bond's strength, a fraction of R_NB and R_TB (adhesionStrength)", nonneg=True),
+    "adhesion_strength": Param(0.5, "adhesion: the new bond's strength, a fraction of R_NB and R_TB (adhesionStrength)", positive=True),
     "rolling_factor": Param(0.25, "bond rolling stiffness K_N a^2 x this", nonneg=True),
     "twisting_factor": Param(0.5, "bond twisting stiffness K_T a^2 x this", nonneg=True),
     "seed": Param(1, "random seed index (insertion positions, orientations)", "int", nonneg=True),
