@@ -121,6 +121,7 @@ enum NumberKeyword {
   CREEP_MAX_STRETCH,      // a bond crept longer than (1 + this) x its formed length breaks
   CREEP_MIN_LENGTH,       // the rest length never creeps below this fraction of its formed length
   CREEP_STRESS_EXPONENT,  // Norton exponent n of the creep rate (1: linear, a Maxwell dashpot)
+  CREEP_SHEAR_YIELD,      // the tangential spring creeps beyond this fraction of R_TB (-1: CREEP_YIELD)
   ADHESION_AGE,           // new contacts bond after touching this long (s)
   ADHESION_STRENGTH,      // strength of a bond formed by adhesion, fraction of R_NB, R_TB
   N_NUMBER_KEYWORDS
@@ -151,6 +152,7 @@ inline const NumberSpec &number_spec(int k)
     { "bondCreepMaxStretch",     0.2,   0.0,     true,  "> 0 (a fraction of the bond's formed length)" },
     { "bondCreepMinLength",      1.0,   0.0,     true,  "> 0 and <= 1 (a fraction of the bond's formed length)" },
     { "bondCreepStressExponent", 1.0,   1.0,     false, ">= 1 (Norton exponent n of the creep rate; 1: linear)" },
+    { "bondCreepShearYield",     -1.0,  -1.0,    false, ">= 0 (a fraction of the bond's R_TB), or -1: bondCreepYield's value" },
     { "adhesionAge",             0.0,   0.0,     false, ">= 0 (s)" },
     { "adhesionStrength",        0.5,   0.0,     true,  "> 0 (a fraction of R_NB and R_TB)" },
   };

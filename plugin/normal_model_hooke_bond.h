@@ -150,6 +150,14 @@ namespace ContactModels
       opt.creep_max_stretch = keywords.number[CREEP_MAX_STRETCH];
       opt.creep_min_length = keywords.number[CREEP_MIN_LENGTH];
       opt.creep_n = keywords.number[CREEP_STRESS_EXPONENT];
+      const double shear_yield = keywords.number[CREEP_SHEAR_YIELD];
+      if (shear_yield < 0.0 && shear_yield != -1.0) {
+        char buf[256];
+        snprintf(buf, sizeof(buf), "model hooke/bond: bondCreepShearYield %g must be >= 0 (a fraction of R_TB) "
+                 "or -1 (bondCreepYield's value)", shear_yield);
+        error->all(FLERR, buf);
+      }
+      opt.creep_shear_yield = shear_yield < 0.0 ? opt.creep_yield : shear_yield;
       opt.adhesion = keywords.on[BOND_ADHESION];
       opt.adhesion_age = keywords.number[ADHESION_AGE];
       opt.adhesion_strength = keywords.number[ADHESION_STRENGTH];
@@ -513,7 +521,7 @@ namespace ContactModels
       if (hist[h_length] < floor_length) hist[h_length] = floor_length;
       double * const shear = &hist[h_shear];
       const double Fst = w * c.strength_t;
-      const double Ft = c.kt * norm3(shear), Fyt = opt.creep_yield * Fst;
+      const double Ft = c.kt * norm3(shear), Fyt = opt.creep_shear_yield * Fst;
       if (Ft > Fyt) {
         const double scale = (Fyt + relaxed(Ft - Fyt, Fst)) / Ft;
         shear[0] *= scale; shear[1] *= scale; shear[2] *= scale;
@@ -808,6 +816,7 @@ namespace ContactModels
       double weibull_m;          // Weibull modulus of the bond strengths, 0: none
       uint64_t strength_seed;
       double creep_time, creep_exponent, creep_yield, creep_max_stretch, creep_min_length, creep_n;   // creep, off at 0
+      double creep_shear_yield;   // the tangential spring's yield, a fraction of R_TB (creep_yield unless given)
       bool adhesion;
       double adhesion_age, adhesion_strength;
     } opt;

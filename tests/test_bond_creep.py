@@ -106,3 +106,30 @@ def test_creep_switched_on_at_a_restart_made_without_it(liggghts: Path, tmp_path
     broke = np.flatnonzero(~held & (t["step"] > 5000))
     assert broke.size, "the crept bond broke at its largest stretch"
     assert t["gap"][broke[0] - 1] == pytest.approx(0.1 * 1.1e-3 + force / KN, rel=0.02)
+
+
+@pytest.mark.parametrize("shear_yield", [0.0, 0.25])
+def test_shear_creep_yield_of_its_own(liggghts: Path, tmp_path: Path, shear_yield: float) -> None:
+    """bondCreepShearYield c_t: the tangential spring of a bond sheared at a constant rate v_t
+    loads elastically (K_T v_t) up to c_t R_TB, then creeps as a Maxwell element: F_t = c_t R_TB
+    + K_T v_t tau (1 - exp(-(t - t_y)/tau)), whatever bondCreepYield is; without the keyword it
+    takes bondCreepYield's value (0.5), bit for bit. pair_shear.in: F_N = 1 N, slip cap
+    mu F_N + R_TB = 1.64 N stays above every level."""
+    kt, rtb, d = 2.2857e4, 1.6, 2 * 5.5e-4 - 1.25e-5
+    # fix move rotate turns atom 2 about atom 1 and spins it at the same rate: the contact
+    # point slides at v_t = omega d - omega d / 2 = pi d / period (6.9 mm/s)
+    period, steps = 0.5, 120000
+    v_t = np.pi * d / period
+    law = "bondCreepTime 1e-3 bondCreepYield 0.5"
+    runs = {"own": f"{law} bondCreepShearYield {shear_yield:g}", "half": f"{law} bondCreepShearYield 0.5", "default": law}
+    for name, extra in runs.items():
+        run_deck("pair_shear.in", tmp_path / name, {"period": period, "steps": steps, "pair_extra": extra})
+    own, half, default = (read_table(tmp_path / k / "shear.txt") for k in runs)
+    assert np.array_equal(half["ft"], default["ft"]), "without the keyword: bondCreepYield's value"
+
+    def maxwell(c_t: float) -> float:
+        t, t_y = steps * 1.0e-7, c_t * rtb / (kt * v_t)
+        return c_t * rtb + kt * v_t * TAU * (1 - np.exp(-(t - t_y) / TAU))
+
+    assert abs(own["ft"][-1]) == pytest.approx(maxwell(shear_yield), rel=0.01)
+    assert abs(half["ft"][-1]) == pytest.approx(maxwell(0.5), rel=0.01)

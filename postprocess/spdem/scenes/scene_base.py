@@ -119,6 +119,8 @@ COMMON: dict[str, Param] = {
                              "times, docs/validation.md)", nonneg=True, unit="s"),
     "creep_exponent": Param(1.0, "bond creep: tau = tau0 f^q with the temperature factor f (bondCreepExponent q)"),
     "creep_yield": Param(0.5, "bond creep: only the force beyond this fraction of the bond's strength flows (bondCreepYield)", nonneg=True),
+    "creep_shear_yield": Param(None, "bond creep: the tangential spring flows beyond this fraction of R_TB "
+                                     "(bondCreepShearYield; default: creep_yield)", nonneg=True),
     "creep_stress_exponent": Param(1.0, "bond creep: Norton exponent n, rate (X/eta)(X/(w R_NB))^(n-1) of the force X "
                                         "beyond yield (bondCreepStressExponent; 1: linear)", positive=True),
     "creep_max_stretch": Param(0.2, "bond creep: a bond crept beyond (1 + this) of its formed length breaks (bondCreepMaxStretch)", positive=True),
@@ -289,6 +291,8 @@ def pair_laws(v: dict[str, Any]) -> str:
             words.append(f"bondCreepStressExponent {g(v['creep_stress_exponent'])}")
         if v["creep_min_length"] != 1.0:
             words.append(f"bondCreepMinLength {g(v['creep_min_length'])}")
+        if v["creep_shear_yield"] is not None:
+            words.append(f"bondCreepShearYield {g(v['creep_shear_yield'])}")
     if v["adhesion"]:
         words.append(f"bondAdhesion on adhesionAge {g(v['adhesion_age'])} adhesionStrength {g(v['adhesion_strength'])}")
     return "".join(" " + w for w in words)
