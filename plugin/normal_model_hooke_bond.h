@@ -506,6 +506,7 @@ namespace ContactModels
     inline double relaxed(double X, double Fs) const
     {
       if (opt.creep_n == 1.0) return X * pass.creep_decay;
+      if (opt.creep_n == 2.0) return X / (1.0 + pass.creep_dt_tau * X / Fs);   // the same at m = 1, without pow
       const double m = opt.creep_n - 1.0;
       return X * pow(1.0 + m * pass.creep_dt_tau * pow(X / Fs, m), -1.0 / m);
     }
