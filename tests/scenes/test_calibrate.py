@@ -43,3 +43,15 @@ def test_a_small_study_writes_a_set_and_resumes(liggghts: Path, tmp_path: Path) 
     assert again["trials"] == 2
     more = calibrate("tiny", 5, 3, out, jobs=1, bed=False, sets_dir=sets, progress=False)
     assert more["trials"] == 3
+
+
+def test_the_next_envelope_is_interpolated_between_the_nearest_bracketing_beds() -> None:
+    """The porosity rises with the envelope offset, not linearly (at 7 per radius: 0.389 /
+    0.438 / 0.490 at e = -0.144 / 0 / 0.3): the next offset comes from the nearest beds on
+    either side of the target, else from the two closest."""
+    from spdem.scenes.calibrate import next_envelope
+    two = [(0.0, 0.4383), (0.3, 0.4898)]
+    assert next_envelope(two, 0.41) == pytest.approx(-0.1649, abs=1e-4)      # extrapolated
+    three = two + [(-0.1442, 0.3893)]
+    assert next_envelope(three, 0.41) == pytest.approx(-0.1442 + 0.0207 * 0.1442 / 0.049, abs=1e-4)
+    assert -0.1442 < next_envelope(three, 0.41) < 0.0

@@ -219,8 +219,10 @@ def bed_porosity(rundir: Path) -> float:
 
 
 def fit_envelope(resolution: float, work: Path, target: float, log: Callable[[str], None],
-                 timeout: float | None = 7200) -> tuple[float, list[tuple[float, float]]]:
-    """Envelope offset e giving the bed's initial porosity ``target`` (module notes, stage 1)."""
+                 timeout: float | None = 7200, max_beds: int = 5) -> tuple[float, list[tuple[float, float]]]:
+    """Envelope offset e giving the bed's initial porosity ``target`` (module notes, stage 1):
+    beds at e = 0 and 0.3, then interpolated offsets until one is within half the porosity's
+    tolerance of the target (at most ``max_beds`` beds); the closest of the interpolated ones."""
     from .pipeline import make_smooth_templates
     from .render import render
     from .runner import run_dir
@@ -243,14 +245,33 @@ def fit_envelope(resolution: float, work: Path, target: float, log: Callable[[st
         return p
 
     points = [(0.0, porosity_at(0.0)), (0.3, porosity_at(0.3))]
-    (e0, p0), (e1, p1) = points
-    e = float(np.clip(e0 + (target - p0) * (e1 - e0) / (p1 - p0), -0.5, 1.0))
-    e_built = buildable_envelope(sv["scale"], spr, round(e, 4))
-    if e_built != round(e, 4):
-        log(f"envelope {e:.4f} (interpolated for porosity {target:g}) cannot be built: its interior does not fit "
-            f"inside the shell; using the nearest that can, {e_built:g}")
-    points.append((e_built, porosity_at(e_built)))
-    return e_built, points
+    from spdem.targets import ACCEPTANCE
+    close = 0.5 * ACCEPTANCE["bed_initial_porosity"]
+    while len(points) < max_beds:
+        e = next_envelope(points, target)
+        e_built = buildable_envelope(sv["scale"], spr, round(e, 4))
+        if e_built != round(e, 4):
+            log(f"envelope {e:.4f} (interpolated for porosity {target:g}) cannot be built: its interior does not fit "
+                f"inside the shell; using the nearest that can, {e_built:g}")
+        if any(abs(e_built - x) < 1e-4 for x, _ in points):
+            break
+        points.append((e_built, porosity_at(e_built)))
+        if abs(points[-1][1] - target) <= close:
+            break
+    best = min(points[2:] or points, key=lambda q: abs(q[1] - target))
+    return best[0], points
+
+
+def next_envelope(points: list[tuple[float, float]], target: float) -> float:
+    """The offset interpolated for ``target`` between the nearest measured offsets below and
+    above it (the porosity rises with the offset, not linearly), else from the two closest."""
+    below = [q for q in points if q[1] <= target]
+    above = [q for q in points if q[1] > target]
+    if below and above:
+        (e0, p0), (e1, p1) = max(below, key=lambda q: q[1]), min(above, key=lambda q: q[1])
+    else:
+        (e0, p0), (e1, p1) = sorted(points, key=lambda q: abs(q[1] - target))[:2]
+    return float(np.clip(e0 + (target - p0) * (e1 - e0) / (p1 - p0), -0.5, 1.0))
 
 
 def buildable_envelope(scale: str, sub_per_radius: float | None, e: float, steps: int = 6) -> float:
