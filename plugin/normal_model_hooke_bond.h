@@ -133,12 +133,15 @@ namespace ContactModels
       opt.max_overlap  = keywords.number[MAX_OVERLAP];
       // bond strength scatter: one factor per bond, drawn at formation, kept in the history
       opt.weibull_m = keywords.number[STRENGTH_WEIBULL];
-      const double seed = keywords.number[STRENGTH_SEED];
-      if (seed != floor(seed) || seed > 9.0e15) {
+      // a bad value stops the run with the value named
+      auto refuse = [this](const char *format, double value) {
         char buf[256];
-        snprintf(buf, sizeof(buf), "model hooke/bond: bondStrengthSeed %g is not an integer >= 0", seed);
+        snprintf(buf, sizeof(buf), format, value);
         error->all(FLERR, buf);
-      }
+      };
+      const double seed = keywords.number[STRENGTH_SEED];
+      if (seed != floor(seed) || seed > 9.0e15)
+        refuse("model hooke/bond: bondStrengthSeed %g is not an integer >= 0", seed);
       if (opt.weibull_m > 0.0 && opt.weibull_m < 0.5)
         error->all(FLERR, "model hooke/bond: bondStrengthWeibull below 0.5 makes the strongest bonds more than 100 times "
                           "the mean strength; use m >= 0.5 (brittle solids: 5-20) or 0 (no scatter)");
@@ -151,12 +154,9 @@ namespace ContactModels
       opt.creep_min_length = keywords.number[CREEP_MIN_LENGTH];
       opt.creep_n = keywords.number[CREEP_STRESS_EXPONENT];
       const double shear_yield = keywords.number[CREEP_SHEAR_YIELD];
-      if (shear_yield < 0.0 && shear_yield != -1.0) {
-        char buf[256];
-        snprintf(buf, sizeof(buf), "model hooke/bond: bondCreepShearYield %g must be >= 0 (a fraction of R_TB) "
-                 "or -1 (bondCreepYield's value)", shear_yield);
-        error->all(FLERR, buf);
-      }
+      if (shear_yield < 0.0 && shear_yield != -1.0)
+        refuse("model hooke/bond: bondCreepShearYield %g must be >= 0 (a fraction of R_TB) or -1 (bondCreepYield's value)",
+               shear_yield);
       opt.creep_shear_yield = shear_yield < 0.0 ? opt.creep_yield : shear_yield;
       opt.adhesion = keywords.on[BOND_ADHESION];
       opt.adhesion_age = keywords.number[ADHESION_AGE];
