@@ -55,3 +55,17 @@ def test_the_next_envelope_is_interpolated_between_the_nearest_bracketing_beds()
     three = two + [(-0.1442, 0.3893)]
     assert next_envelope(three, 0.41) == pytest.approx(-0.1442 + 0.0207 * 0.1442 / 0.049, abs=1e-4)
     assert -0.1442 < next_envelope(three, 0.41) < 0.0
+
+
+def test_a_study_of_another_envelope_is_moved_aside(tmp_path: Path) -> None:
+    """Trials made on one envelope's templates are not mixed with trials on another's."""
+    import optuna
+    from spdem.scenes.calibrate import keep_study_of_envelope
+    url = f"sqlite:///{tmp_path / 'study.db'}"
+    optuna.create_study(study_name="s", storage=url).set_user_attr("envelope", -0.1442)
+    notes: list[str] = []
+    keep_study_of_envelope(tmp_path, -0.1442, notes.append)
+    assert (tmp_path / "study.db").is_file() and not notes
+    keep_study_of_envelope(tmp_path, -0.0833, notes.append)
+    assert not (tmp_path / "study.db").exists() and (tmp_path / "study_envelope-0.1442.db").is_file()
+    assert "moved aside" in notes[0]

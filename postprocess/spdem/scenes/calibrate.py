@@ -274,6 +274,26 @@ def next_envelope(points: list[tuple[float, float]], target: float) -> float:
     return float(np.clip(e0 + (target - p0) * (e1 - e0) / (p1 - p0), -0.5, 1.0))
 
 
+def keep_study_of_envelope(out: Path, envelope: float, log: Callable[[str], None]) -> None:
+    """A study's trials were run on the templates of one envelope offset (recorded in the study):
+    when the offset has changed (the bed stage refined it), the old study is moved aside, not
+    mixed with new trials."""
+    import optuna
+    db = out / "study.db"
+    if not db.is_file():
+        return
+    url = f"sqlite:///{db}"
+    old = [optuna.load_study(study_name=s.study_name, storage=url).user_attrs.get("envelope")
+           for s in optuna.get_all_study_summaries(url)]
+    if all(e is None or abs(e - envelope) < 1e-9 for e in old):   # None: a study from before the record, kept
+        return
+    aside = out / f"study_envelope{old[0] if old and old[0] is not None else 'unknown'}.db"
+    db.rename(aside)
+    if (out / "trials").is_dir():
+        (out / "trials").rename(out / f"trials_{aside.stem.split('_', 1)[1]}")
+    log(f"the study's trials were made at envelope {old[0]} (not {envelope:g}): moved aside to {aside}; a new study starts")
+
+
 def buildable_envelope(scale: str, sub_per_radius: float | None, e: float, steps: int = 6) -> float:
     """``e`` if all the smooth templates can be built with tops at R + e r_i; else the
     buildable offset nearest to it between e and 0 (bisection; a negative offset shrinks the
@@ -428,11 +448,13 @@ def calibrate(set_out: str, resolution: float, trials: int, out: Path, jobs: int
 
     # ---- stage 2: bond parameters
     dims = space_for(resolution)
+    keep_study_of_envelope(out, envelope, log)
     storage = optuna.storages.RDBStorage(f"sqlite:///{out / 'study.db'}", heartbeat_interval=60, grace_period=180,
                                          heartbeat_stale_trial_callback=optuna.storages.RetryHeartbeatStaleTrialCallback(max_retry=1))
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     study = optuna.create_study(study_name=set_out, storage=storage, load_if_exists=True, direction="minimize",
                                 sampler=optuna.samplers.TPESampler(seed=seed, multivariate=True, n_startup_trials=min(20, trials)))
+    study.set_user_attr("envelope", envelope)
     fixed = {**sv, "shear_yield": True, "twisting_factor": 0.5}
     known = {json.dumps(t.params, sort_keys=True) for t in study.trials}
     for params in (enqueue or []):          # start points given by hand (e.g. from a bundle-model estimate)
