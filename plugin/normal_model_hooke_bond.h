@@ -72,7 +72,7 @@ namespace ContactModels
       NormalModelBase(lmp, hsetup, c),
       k_n(NULL), k_t(NULL), gamma_n(NULL), gamma_t(NULL), coeff_frict(NULL),
       strength_n(NULL), strength_t(NULL),
-      factor(1.0), factor_var(-1), h_strength(-1), h_length0(-1), h_age(-1), fix_adhered(NULL), bond_form_until(0), forming(false), damping_scale(1.0),
+      factor(1.0), factor_var(-1), h_strength(-1), h_length0(-1), h_age(-1), fix_adhered(NULL), bond_form_until(0), forming(false), adopting(true), damping_scale(1.0),
       fix_agglomerate(NULL), fix_broken(NULL), fix_intact(NULL),
       fix_broken_tension(NULL), fix_broken_shear(NULL),
       m_min(0.0), kn_max(0.0), kt_max(0.0), gamma_over_sqrt_kn(0.0), zeta_base(0.0), dt_crit_base(0.0)
@@ -83,6 +83,7 @@ namespace ContactModels
       factor_name[0] = '\0';
       reach.stretch = reach.formed = reach.full = reach.floor = reach.seen = 0.0;
       reach.adaptive = false;
+      pass.adopt = false;
       h_state  = hsetup->add_history_value("bond_state", "0");
       h_shear  = hsetup->add_history_value("bond_shear_x", "1");
                  hsetup->add_history_value("bond_shear_y", "1");
@@ -301,6 +302,9 @@ namespace ContactModels
       pass.intact = fix_intact->vector_atom;
       reach.seen = reach.formed;
       if (!sidata.computeflag) return;
+      // a restart is read before the model exists: its first computing pass visits every bond
+      pass.adopt = adopting && (h_strength >= 0 || h_length0 >= 0);
+      adopting = false;
       forming = bond_form_until >= update->ntimestep;
       if (forming && neighbor->ago == 0 && fix_agglomerate) fix_agglomerate->do_forward_comm();
       if (update->setupflag || (dt_crit_base == 0.0 && neighbor->ago == 0)) setup_timestep_check();
@@ -394,7 +398,7 @@ namespace ContactModels
 
       PairForce f;
       if (state == BONDED) {
-        if (update_state) adopt_appended(hist, d);
+        if (pass.adopt && update_state) adopt_appended(hist, d);
         if (h_length0 >= 0 && update_springs) creep(hist, g.r, c);
         state = bonded_law(hist, g, c, update_springs, f);
         if (state == BONDED) {
@@ -446,7 +450,8 @@ namespace ContactModels
     // A bond of a restart made with a law off, read with it on: LIGGGHTS (patch 0004) sets
     // the values the law appended to 0 (a value no bond has); give them what the bond's
     // formation would have: its strength factor and, its rest length not having crept, that
-    // length as the formed one.
+    // length as the formed one. Only in the model's first computing pass (pass.adopt): the
+    // restart is read before the model exists, and no later bond carries such a zero.
     HOOKE_BOND_HOT inline void adopt_appended(double *hist, const SurfacesCloseData & d) const
     {
       if (h_strength >= 0 && hist[h_strength] == 0.0) hist[h_strength] = drawn_strength(d);
@@ -827,11 +832,13 @@ namespace ContactModels
     char factor_name[128];
     bigint bond_form_until;
     bool forming;
+    bool adopting;          // until the first computing pass: bonds may carry a restart's appended zeros
     struct Pass {
       double **omega, *rmass, *mass, *intact;
       int nlocal;
       double dt;
       double creep_tau, creep_decay, creep_dt_tau;   // tau0 f^q and exp(-dt/tau) (creep on)
+      bool adopt;           // this pass gives appended history values their formation's (adopt_appended)
     } pass;                 // set in beginPass for the pair loop
     double damping_scale;   // sqrt(factor) with dampingFollowsTemperature, else 1
     // history offsets
