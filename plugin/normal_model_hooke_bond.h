@@ -512,6 +512,10 @@ namespace ContactModels
     {
       if (opt.creep_n == 1.0) return X * pass.creep_decay;
       if (opt.creep_n == 2.0) return X / (1.0 + pass.creep_dt_tau * X / Fs);   // the same at m = 1, without pow
+      if (opt.creep_n == 3.0) {                                                 // the same at m = 2, without pow
+        const double y = X / Fs;
+        return X / sqrt(1.0 + 2.0 * pass.creep_dt_tau * y * y);
+      }
       const double m = opt.creep_n - 1.0;
       return X * pow(1.0 + m * pass.creep_dt_tau * pow(X / Fs, m), -1.0 / m);
     }

@@ -35,10 +35,11 @@ def test_creeps_at_the_excess_force_over_eta(liggghts: Path, tmp_path: Path, for
 
 
 @pytest.mark.parametrize("force", [1.2, 1.5])
-def test_norton_creep_rate_is_the_power_of_the_excess_force(liggghts: Path, tmp_path: Path, force: float) -> None:
-    """bondCreepStressExponent n = 3: the pair stretches at (X/eta)(X/R_NB)^(n-1), X = F - F_y
-    (at 1.2 and 1.5 N the rates differ by 5.4, where the linear law gives 1.75)."""
-    n = 3.0
+@pytest.mark.parametrize("n", [2.0, 2.5, 3.0])
+def test_norton_creep_rate_is_the_power_of_the_excess_force(liggghts: Path, tmp_path: Path, force: float, n: float) -> None:
+    """bondCreepStressExponent n: the pair stretches at (X/eta)(X/R_NB)^(n-1), X = F - F_y
+    (at n = 3, 1.2 and 1.5 N the rates differ by 5.4, where the linear law gives 1.75). n = 2 and 3
+    take the law's division and square-root forms, n = 2.5 its general power form."""
     run_deck("pair_creep.in", tmp_path, {"Fpull": force, "gn": GN,
                                          "pair_extra": f"bondCreepTime 1e-3 bondCreepYield 0.5 bondCreepStressExponent {n:g}"})
     X = force - YIELD * RNB
