@@ -272,6 +272,19 @@ def test_everything_on_adds_gravity_walls_dumps():
     assert has(t, r"^thermo\s+100$")
 
 
+def test_a_resumed_tensile_run_keeps_the_extra_effects():
+    """Fixes are not kept in a restart file: a resumed run (it jumps past the insertion to
+    label ends_fixed) defines gravity and the box walls again, or it would go on without them."""
+    t, _ = render_text("tensile", {"effects_all": True, "restart_strain": 0.01})
+    cmds = [" ".join(c.split()) for c in commands(t)]
+    resumed = cmds[cmds.index("label ends_fixed"):cmds.index("label outputs")]
+    assert any(c.startswith("fix grav all gravity") for c in resumed), resumed
+    assert sum(" wall/gran " in c and "plane" in c for c in resumed) == 6, resumed
+    lean, _ = render_text("tensile", {"restart_strain": 0.01})
+    lean_cmds = [" ".join(c.split()) for c in commands(lean)]
+    assert not any("gravity" in c or "plane" in c for c in lean_cmds[lean_cmds.index("label ends_fixed"):])
+
+
 # ------------------------------------------------------------------ bad input
 @pytest.mark.parametrize("scene,values,param", [
     ("tensil", {}, "scene"),

@@ -391,3 +391,22 @@ def test_tensile_run_resumes_from_its_restart_files(tmp_path):
     assert np.array_equal(t["broken"], ref["broken"]) and np.array_equal(t["intact"], ref["intact"])
     assert np.allclose(t["stress"], ref["stress"], rtol=0, atol=1e-3 * np.abs(ref["stress"]).max())
     assert (tmp_path / "dump.tensile_e0.020").is_file()
+
+
+def test_a_run_resumed_from_a_restart_at_its_last_step_finishes(tmp_path):
+    """Interrupted after its last restart file (written at the final step) but before done.json:
+    the resumed deck has nothing left to run and still prints its result (the computes are made
+    current by a run of 0 steps; without it LIGGGHTS stops with "Compute used in variable between
+    runs is not current"). The extra effects are defined again (a restart keeps no fixes)."""
+    v = {"set": "reduced5", "strain_max": 0.02, "restart_strain": 0.01, "effects_all": True}
+    render("tensile", v, tmp_path)
+    run(tmp_path)
+    from spdem.scenes.analysis import read_table as read_series
+    ref = read_series(tmp_path / "tensile.txt")
+    (tmp_path / "done.json").unlink()
+    r = run_dir(tmp_path, nprocs=1, timeout=600)
+    assert r.ok and r.resumed, r.message
+    log = (tmp_path / "log.resume1.liggghts").read_text()
+    assert "TENSILE_DONE" in log and "fix             grav all gravity" in log
+    t = read_series(tmp_path / "tensile.txt")
+    assert all(np.array_equal(t[k], ref[k]) for k in ("step", "stress", "broken")), "the table as it was"
