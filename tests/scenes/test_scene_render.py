@@ -297,6 +297,8 @@ def test_a_resumed_tensile_run_keeps_the_extra_effects():
     ("compression", {"temperature": 45}, "temperature"),
     ("tensile", {"scale": "huge"}, "scale"),
     ("tensile", {"pull_speed": "fast"}, "pull_speed"),
+    ("tensile", {"stop_fraction": 1.5}, "stop_fraction"),
+    ("tensile", {"stop_fraction": 0.05, "restart_strain": 0.01}, "stop_fraction"),
     ("bed_generation", {"n_agg": 1000}, "n_agg"),
 ])
 def test_bad_input_names_the_parameter(scene, values, param, bed_dir):

@@ -410,3 +410,23 @@ def test_a_run_resumed_from_a_restart_at_its_last_step_finishes(tmp_path):
     assert "TENSILE_DONE" in log and "fix             grav all gravity" in log
     t = read_series(tmp_path / "tensile.txt")
     assert all(np.array_equal(t[k], ref[k]) for k in ("step", "stress", "broken")), "the table as it was"
+
+
+def test_a_tensile_run_stops_at_failure_with_the_same_numbers(tmp_path):
+    """stop_fraction: a brittle specimen (no strength scatter) stops soon after it parts, its
+    numbers (maximum, strain at it, yield, elongation) those of the run to strain_max; a
+    specimen whose stress never falls that far runs to the end."""
+    from spdem.scenes.analysis import tensile_numbers
+    brittle = {"set": "reduced5", "strength_weibull": 0, "kt_ratio": 0.2857, "strain_max": 0.10,
+               "output_strain": 0.0005, "dump_strains": ""}
+    numbers, ends = {}, {}
+    for f in (0.0, 0.05):
+        d = tmp_path / f"stop{f:g}"
+        render("tensile", {**brittle, "stop_fraction": f}, d)
+        run(d)
+        r = tensile_numbers(d)
+        numbers[f], ends[f] = r["numbers"], float(r["table"]["strain"][-1])
+    assert ends[0.0] == pytest.approx(0.1, abs=1e-3) and ends[0.05] < 0.07, ends
+    assert "TENSILE_STOPPED" in (tmp_path / "stop0.05" / "log.liggghts").read_text()
+    for k in ("max_stress", "strain_at_max", "end_of_linearity", "elongation"):
+        assert numbers[0.05][k] == pytest.approx(numbers[0.0][k], rel=1e-6), k

@@ -142,7 +142,7 @@ def trial_values(dims: list[Dim], suggest: Callable[[Dim], float], mat: P.Materi
 # --------------------------------------------------------------------------- one trial
 FAILED_SCORE = 1.0e3     # a trial whose runs or analysis failed
 SPECIMEN_SETTINGS = {
-    "tensile": {"strain_max": 0.10, "dump_strains": "", "output_strain": 0.0005},
+    "tensile": {"strain_max": 0.10, "dump_strains": "", "output_strain": 0.0005, "stop_fraction": 0.05},   # a broken specimen stops
     "compression": {"strain_max": 0.42, "dump_strains": "0.4"},
 }
 

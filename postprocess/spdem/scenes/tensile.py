@@ -8,7 +8,20 @@ from collections import OrderedDict
 
 from spdem.targets import PAPER
 
+from .errors import SceneError
 from .scene_base import Param, Scene, _gap, _steps, _template_for, g
+
+
+STOP_CHECK_STRAIN = 0.0025     # strain between the checks of stop_fraction
+
+
+def stop_legs(nsteps: int, check_every: int, dumps: list[tuple[float, int]]) -> list[tuple[int, float | None, bool]]:
+    """The legs of a run that stops at failure: (end step, strain of the frame written there or
+    None, whether the stress is checked there), every check step and frame step up to nsteps."""
+    checks = set(range(check_every, nsteps, check_every))
+    frames = {step: strain for strain, step in dumps}
+    ends = sorted((checks | set(frames) | {nsteps}) - {0})
+    return [(e, frames.get(e), e in checks) for e in ends]
 
 
 # ----------------------------------------------------------------------------- tensile
@@ -25,6 +38,9 @@ class Tensile(Scene):
         "dump_strains": Param([0.0, 0.02, 0.05, 0.10], "strains at which a frame is written (pictures, Figure 4); empty: none", "floats", nonneg=True),
         "restart_strain": Param(0.0, "restart files every this much strain, so that an interrupted run resumes "
                                      "(long, ductile runs); 0: none", nonneg=True),
+        "stop_fraction": Param(0.0, "stop once the stress, past its maximum, is below this fraction of the maximum "
+                                    f"at two checks in a row (every {STOP_CHECK_STRAIN:g} strain): the specimen has failed "
+                                    "(a brittle one long before strain_max); 0: run to strain_max", nonneg=True),
     }
 
     def context(self, v, rundir=None):
@@ -44,6 +60,12 @@ class Tensile(Scene):
         dump_steps = [int(round(s * L0 / (2 * vpull) / dt)) for s in dumps]
         restart_every = (out_every * max(1, int(round(v["restart_strain"] * L0 / (2 * vpull) / dt / out_every)))
                          if v["restart_strain"] > 0 else 0)
+        if v["stop_fraction"] >= 1:
+            raise SceneError("stop_fraction", f"must be below 1 (a fraction of the maximum stress), got {v['stop_fraction']:g}")
+        if v["stop_fraction"] > 0 and restart_every:
+            raise SceneError("stop_fraction", "a run that stops at failure is short: give restart_strain 0 "
+                                              f"(got restart_strain {v['restart_strain']:g} with stop_fraction {v['stop_fraction']:g})")
+        check_every = max(out_every, int(round(STOP_CHECK_STRAIN * L0 / (2 * vpull) / dt)))
         half = 0.5 * L0 * (1 + v["strain_max"]) + 4 * mat.r_sub
         side = rmax + 4 * mat.r_sub
         ctx.update(
@@ -53,6 +75,8 @@ class Tensile(Scene):
             strain_max=v["strain_max"], out_every=out_every, dumps=list(zip(dumps, dump_steps)),
             inputs={"specimen.txt": sf.path}, template_coordination=sf.header.get("coordination"),
             template_path=str(sf.path), restart_every=restart_every,
+            stop_fraction=v["stop_fraction"], stop_legs=(stop_legs(nsteps, check_every, list(zip(dumps, dump_steps)))
+                                                         if v["stop_fraction"] > 0 else []),
         )
         ctx["effects"] = OrderedDict([
             ("gravity", "none"),
@@ -66,6 +90,9 @@ class Tensile(Scene):
             ("restart", f"restart.a/b every {restart_every} steps ({g(v['restart_strain'])} strain; resume)"
                         if restart_every else "none (short run)"),
         ])
+        if v["stop_fraction"] > 0:
+            ctx["effects"]["stop"] = (f"at failure: the stress below {g(v['stop_fraction'])} of its maximum at two checks "
+                                      f"in a row (every {check_every} steps, {g(STOP_CHECK_STRAIN)} strain)")
         ctx = self.finish(ctx, v, out_every)
         if v["thermo_every"]:
             ctx["out_every"] = v["thermo_every"]
