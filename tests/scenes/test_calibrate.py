@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from spdem.scenes.calibrate import TARGETS, Target, calibrate, score
+from spdem.scenes.calibrate import TARGETS, Target, calibrate, score, whole_fraction
 from spdem.scenes.psets import load_set
 
 
@@ -22,6 +22,18 @@ def test_errors_are_in_units_of_the_tolerance() -> None:
     perfect = {t.name: t.paper for t in TARGETS}
     total, errors = score(perfect)
     assert total == 0.0 and set(errors) == {t.name for t in TARGETS}
+
+
+def test_a_shattered_sphere_is_not_whole(tmp_path: Path) -> None:
+    """A compression frame with no sub-particle left (the pieces flew out of the box) reads as
+    whole 0 (a number the study can score), not an error; no frame: no number."""
+    frame, pairs = tmp_path / "dump.compression_e0.400", tmp_path / "bonds.compression_e0.400"
+    assert whole_fraction(frame, pairs) is None
+    frame.write_text("ITEM: TIMESTEP\n225505\nITEM: NUMBER OF ATOMS\n0\nITEM: BOX BOUNDS ff ff ff\n"
+                     "-0.02 0.02\n-0.02 0.02\n-0.01 0.01\nITEM: ATOMS id x y z radius f_brokenBonds f_intactBonds\n")
+    pairs.write_text("ITEM: TIMESTEP\n225505\nITEM: NUMBER OF ENTRIES\n0\nITEM: BOX BOUNDS ff ff ff\n"
+                     "-0.02 0.02\n-0.02 0.02\n-0.01 0.01\nITEM: ENTRIES c_bondpairs[1] c_bondpairs[2] c_bondpairs[4]\n")
+    assert whole_fraction(frame, pairs) == 0.0
 
 
 @pytest.mark.slow

@@ -184,8 +184,6 @@ def specimen_numbers(tdir: Path) -> dict[str, float | None]:
     """The numbers of the targets (``TARGETS``) from finished runs tdir/tensile and
     tdir/compression (either may be missing: its numbers are then absent)."""
     from .analysis import compression_numbers, tensile_numbers
-    from spdem.bonds import largest_bonded_cluster, read_bond_pairs
-    from spdem.dump import read_dump
 
     out: dict[str, float | None] = {}
     if (tdir / "tensile" / "tensile.txt").is_file():
@@ -198,11 +196,21 @@ def specimen_numbers(tdir: Path) -> dict[str, float | None]:
     if (tdir / "compression" / "compression.txt").is_file():
         c = compression_numbers(tdir / "compression")["numbers"]
         out["compression_plateau"] = c["plateau"]
-        frame = tdir / "compression" / "dump.compression_e0.400"
-        pairs = tdir / "compression" / "bonds.compression_e0.400"
-        out["compression_whole"] = (largest_bonded_cluster(read_bond_pairs(pairs), read_dump(frame)[-1].column("id"))
-                                    if frame.is_file() and pairs.is_file() else None)
+        out["compression_whole"] = whole_fraction(tdir / "compression" / "dump.compression_e0.400",
+                                                  tdir / "compression" / "bonds.compression_e0.400")
     return out
+
+
+def whole_fraction(frame: Path, pairs: Path) -> float | None:
+    """The largest bonded cluster's share of the sub-particles in the frame (None: no frame);
+    0 when no sub-particle is left in it (a shattered sphere whose pieces left the box)."""
+    from spdem.bonds import largest_bonded_cluster, read_bond_pairs
+    from spdem.dump import read_dump
+
+    if not (frame.is_file() and pairs.is_file()):
+        return None
+    ids = read_dump(frame)[-1].column("id")
+    return largest_bonded_cluster(read_bond_pairs(pairs), ids) if len(ids) else 0.0
 
 
 def score(numbers: dict[str, float | None]) -> tuple[float, dict[str, float]]:
