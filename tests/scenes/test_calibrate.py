@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from spdem.scenes.calibrate import TARGETS, Target, calibrate, score, whole_fraction
+from spdem.scenes.calibrate import TARGETS, Target, bed_comment, calibrate, score, whole_fraction
 from spdem.scenes.psets import load_set
 
 
@@ -22,6 +22,13 @@ def test_errors_are_in_units_of_the_tolerance() -> None:
     perfect = {t.name: t.paper for t in TARGETS}
     total, errors = score(perfect)
     assert total == 0.0 and set(errors) == {t.name for t in TARGETS}
+
+
+def test_the_set_header_says_whether_the_bed_met_its_porosity() -> None:
+    beds = [(0.0, 0.4383), (0.3, 0.4898), (-0.0832, 0.43005)]
+    assert "missed by 5e-05" in bed_comment(-0.0832, beds, 0.41)[0]       # 0.43005: outside 0.41 +- 0.02
+    assert "(met;" in bed_comment(0.0, [(0.0, 0.425)], 0.41)[0]
+    assert bed_comment(0.0, [], 0.41) == []                                # no bed stage (the paper's scale)
 
 
 def test_a_shattered_sphere_is_not_whole(tmp_path: Path) -> None:

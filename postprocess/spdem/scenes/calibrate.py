@@ -282,6 +282,19 @@ def next_envelope(points: list[tuple[float, float]], target: float) -> float:
     return float(np.clip(e0 + (target - p0) * (e1 - e0) / (p1 - p0), -0.5, 1.0))
 
 
+def bed_comment(envelope: float, bed_points: list[tuple[float, float]], target: float) -> list[str]:
+    """The set header's line on the bed stage: the porosity of the bed settled at the chosen
+    envelope and whether it is within the target's tolerance (none without a bed stage)."""
+    at = [p for e, p in bed_points if math.isclose(e, envelope, abs_tol=1e-9)]
+    if not at:
+        return []
+    from spdem.targets import ACCEPTANCE
+    tol = ACCEPTANCE["bed_initial_porosity"]
+    verdict = "met" if abs(at[0] - target) <= tol else f"missed by {abs(at[0] - target) - tol:.2g}"
+    return [f"Bed: initial porosity {at[0]:.5f} at envelope {envelope:g} r_i against {target:g} +- {tol:g} ({verdict}; "
+            f"{len(bed_points)} beds settled)."]
+
+
 def keep_study_of_envelope(out: Path, envelope: float, log: Callable[[str], None]) -> None:
     """A study's trials were run on the templates of one envelope offset (recorded in the study):
     when the offset has changed (the bed stage refined it), the old study is moved aside, not
@@ -528,6 +541,7 @@ def calibrate(set_out: str, resolution: float, trials: int, out: Path, jobs: int
                 "Fitted to: " + ", ".join(fitted) + ".",
                 "Met: " + (", ".join(met) or "none") + "; missed: " + (", ".join(missed) or "none") + ".",
                 "Best trial's numbers: " + ", ".join(f"{k} {_fmt(numbers.get(k))}" for k in errors) + ".",
+                *bed_comment(envelope, bed_points, PAPER.bed_initial_porosity),
                 f"Study: {out} ({len(study.trials)} trials). Regenerate: make calibrate."]
     # template paths relative to the repository when they are in it (the shipped sets), else absolute
     path = write_set(sets_dir / f"{set_out}.toml", meta, params,
