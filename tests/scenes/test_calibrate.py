@@ -7,7 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from spdem.scenes.calibrate import TARGETS, Target, bed_comment, calibrate, score, whole_fraction
+from spdem.scenes.calibrate import SPACE_COARSE, TARGETS, Target, bed_comment, calibrate, score, space_for, whole_fraction
+from spdem.scenes.errors import SceneError
 from spdem.scenes.psets import load_set
 
 
@@ -62,6 +63,28 @@ def test_a_small_study_writes_a_set_and_resumes(liggghts: Path, tmp_path: Path) 
     assert again["trials"] == 2
     more = calibrate("tiny", 5, 3, out, jobs=1, bed=False, sets_dir=sets, progress=False)
     assert more["trials"] == 3
+    # a study of the paper's model is not resumed with creep searched too
+    with pytest.raises(SceneError, match="laws"):
+        calibrate("tiny", 5, 4, out, jobs=1, bed=False, sets_dir=sets, progress=False, laws=("creep",))
+
+
+def test_creep_adds_its_dimensions_and_only_then() -> None:
+    assert space_for(5) == SPACE_COARSE
+    names = [d.name for d in space_for(5, ("creep",))]
+    assert names[:len(SPACE_COARSE)] == [d.name for d in SPACE_COARSE]
+    assert names[len(SPACE_COARSE):] == ["creep_time", "creep_yield", "creep_max_stretch"]
+    with pytest.raises(SceneError, match="laws"):
+        space_for(5, ("plasticity",))
+
+
+@pytest.mark.slow
+def test_a_study_with_creep_writes_its_creep_law(liggghts: Path, tmp_path: Path) -> None:
+    sets = tmp_path / "sets"
+    s = calibrate("tinyc", 5, 1, tmp_path / "study", jobs=1, bed=False, sets_dir=sets, progress=False, laws=("creep",))
+    ps = load_set(str(sets / "tinyc.toml"))
+    assert 2.0e-3 <= ps.parameters["creep_time"] <= 0.1 and ps.parameters["creep_exponent"] == -0.5
+    assert 0.02 <= ps.parameters["creep_max_stretch"] <= 0.5 and "--laws creep" in ps.meta["made_by"]
+    assert s["numbers"].get("tensile_max") is not None
 
 
 def test_the_next_envelope_is_interpolated_between_the_nearest_bracketing_beds() -> None:

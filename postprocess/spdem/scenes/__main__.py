@@ -191,7 +191,7 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
         executor.check(1)
     s = calibrate(args.set_out, args.resolution, args.trials, out, jobs=args.jobs, seed=args.seed,
                   bed=not args.no_bed, envelope=args.envelope, progress=not args.no_progress, enqueue=enqueue,
-                  enqueue_file=args.enqueue, executor=executor)
+                  enqueue_file=args.enqueue, executor=executor, laws=tuple(args.laws))
     print(f"set {s['set']}: best trial {s['best_trial']} of {s['trials']}, score {s['score']:.3g}; "
           f"table {out / 'trials.md'}, plot {out / 'trials.png'}")
     return 0
@@ -297,6 +297,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--envelope", type=float, default=None, help="skip the bed stage: use this envelope offset (r_i)")
     p.add_argument("--no-bed", action="store_true", help="skip the bed stage (envelope 0)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--laws", nargs="*", default=[], choices=["creep"],
+                   help="extra bond laws searched too (creep: tau0, yield, max stretch of hooke_bond's creep); default: none")
     p.add_argument("--enqueue", default=None, help="JSON file: a list of trial parameter dicts to try first "
                                                    "(names as in trials.csv, e.g. kn_factor, strength_weibull)")
     add_arguments(p)

@@ -114,8 +114,32 @@ SPACE_PAPER = [         # the paper's resolution: Table 1 kept, only what the pa
 ]
 
 
-def space_for(resolution: float) -> list[Dim]:
-    return SPACE_PAPER if math.isclose(resolution, P.PAPER_R_AGG / P.PAPER_R_SUB) else SPACE_COARSE
+# ``--laws creep``: the bonds' Bingham-Maxwell creep (hooke_bond.md) searched too, so that a
+# tensile curve may bend (yield) well before its maximum; tau0 from 100 contact times of the
+# coarsest resolution (t_c = 20 us at 5 per radius, shorter when finer) to the test's own time
+# (3 % strain in 12 ms); the yield as a fraction of the strengths; the stretch at which a crept
+# bond breaks (it bounds the elongation).
+SPACE_CREEP = [
+    Dim("creep_time", 2.0e-3, 0.1),
+    Dim("creep_yield", 0.0, 0.5, log=False),
+    Dim("creep_max_stretch", 0.02, 0.5),
+]
+# fixed with creep: linear (n = 1), and tau = tau0 f^-0.5, the contact time's own temperature
+# scaling (100 contact times at every temperature); the specimens at 30 C (f = 1) cannot fit q
+CREEP_FIXED = {"creep_exponent": -0.5, "creep_stress_exponent": 1.0}
+LAWS = {"creep": (SPACE_CREEP, CREEP_FIXED)}
+
+
+def space_for(resolution: float, laws: tuple[str, ...] = ()) -> list[Dim]:
+    base = SPACE_PAPER if math.isclose(resolution, P.PAPER_R_AGG / P.PAPER_R_SUB) else SPACE_COARSE
+    return base + [d for law in laws for d in law_space(law)[0]]
+
+
+def law_space(law: str) -> tuple[list[Dim], dict[str, float]]:
+    """The searched dimensions and the fixed values of an extra law (``--laws``)."""
+    if law not in LAWS:
+        raise SceneError("laws", f"unknown law {law!r}: one of {', '.join(LAWS)}")
+    return LAWS[law]
 
 
 def scale_values(resolution: float) -> dict[str, Any]:
@@ -140,6 +164,7 @@ def trial_values(dims: list[Dim], suggest: Callable[[Dim], float], mat: P.Materi
 
 
 # --------------------------------------------------------------------------- one trial
+CREEP_KEYS = ("creep_time", "creep_exponent", "creep_yield", "creep_stress_exponent", "creep_max_stretch")
 FAILED_SCORE = 1.0e3     # a trial whose runs or analysis failed
 SPECIMEN_SETTINGS = {
     "tensile": {"strain_max": 0.10, "dump_strains": "", "output_strain": 0.0005, "stop_fraction": 0.05},   # a broken specimen stops
@@ -432,10 +457,11 @@ def calibrate(set_out: str, resolution: float, trials: int, out: Path, jobs: int
               bed: bool = True, envelope: float | None = None, sets_dir: Path = SETS_DIR,
               progress: bool = True, timeout: float | None = 3600,
               enqueue: list[dict[str, float]] | None = None, enqueue_file: str | None = None,
-              executor: Any = None) -> dict[str, Any]:
+              executor: Any = None, laws: tuple[str, ...] = ()) -> dict[str, Any]:
     """Both stages (module notes); returns the summary written to ``out/calibration.json``.
     ``executor`` (executors.py): where each trial's two specimens run (None: here); the
-    bed stage's few runs always run here."""
+    bed stage's few runs always run here. ``laws``: extra bond laws searched too (``LAWS``;
+    none: the paper's model)."""
     import optuna
 
     out = Path(out)
@@ -468,15 +494,22 @@ def calibrate(set_out: str, resolution: float, trials: int, out: Path, jobs: int
     log(f"templates (envelope {envelope:g}) in {tdir}")
 
     # ---- stage 2: bond parameters
-    dims = space_for(resolution)
+    laws = tuple(laws)
+    dims = space_for(resolution, laws)
     keep_study_of_envelope(out, envelope, log)
     storage = optuna.storages.RDBStorage(f"sqlite:///{out / 'study.db'}", heartbeat_interval=60, grace_period=180,
                                          heartbeat_stale_trial_callback=optuna.storages.RetryHeartbeatStaleTrialCallback(max_retry=1))
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     study = optuna.create_study(study_name=set_out, storage=storage, load_if_exists=True, direction="minimize",
                                 sampler=optuna.samplers.TPESampler(seed=seed, multivariate=True, n_startup_trials=min(20, trials)))
+    if study.user_attrs.get("laws", []) != list(laws) and study.trials:
+        raise SceneError("laws", f"the study in {out} searched the laws {study.user_attrs.get('laws', [])}, "
+                                 f"not {list(laws)}: give another --out or --set-out")
     study.set_user_attr("envelope", envelope)
+    study.set_user_attr("laws", list(laws))
     fixed = {**sv, "shear_yield": True, "twisting_factor": 0.5}
+    for law in laws:
+        fixed.update(law_space(law)[1])
     known = {json.dumps(t.params, sort_keys=True) for t in study.trials}
     for params in (enqueue or []):          # start points given by hand (e.g. from a bundle-model estimate)
         if json.dumps(params, sort_keys=True) not in known:
@@ -520,7 +553,7 @@ def calibrate(set_out: str, resolution: float, trials: int, out: Path, jobs: int
     fitted = [t.name for t in TARGETS] + (["bed_initial_porosity (through the envelope offset)"] if bed_points else [])
     params = {k: values[k] for k in ("scale", "sub_per_radius", "kn", "rnb", "rtb", "mu", "kt_ratio", "restitution",
                                      "rolling_factor", "twisting_factor", "shear_yield", "strength_weibull",
-                                     "strength_seed") if k in values}
+                                     "strength_seed", *CREEP_KEYS) if k in values}
     if paper_scale:
         params.update(kn=P.PAPER_KN, rnb=P.PAPER_RNB, rtb=P.PAPER_RTB)
     params.setdefault("mu", P.PAPER_MU)
@@ -530,9 +563,11 @@ def calibrate(set_out: str, resolution: float, trials: int, out: Path, jobs: int
     meta = {
         "name": set_out, "resolution": float(resolution), "fitted_to": fitted,
         "made_by": f"python -m spdem.scenes calibrate --set-out {set_out} --resolution {resolution:g} --trials {trials}"
-                   + (f" --enqueue {enqueue_file}" if enqueue_file else ""),
+                   + "".join(f" --laws {law}" for law in laws) + (f" --enqueue {enqueue_file}" if enqueue_file else ""),
         "note": ("Table 1 kept (K_N, R_NB, R_TB, mu); fitted: what the paper leaves open" if paper_scale
-                 else "every micro-parameter re-fitted at this resolution (Table 1 rescaled as the start)"),
+                 else "every micro-parameter re-fitted at this resolution (Table 1 rescaled as the start)")
+                + ("; bond creep searched too (tau0, yield, max stretch; n = 1 and q = -0.5 fixed, not fitted: "
+                   "the specimens run at 30 C)" if "creep" in laws else ""),
         "envelope": envelope, "best_trial": best.number, "score": round(best.value, 4),
     }
     met = [t.name for t in TARGETS if abs(errors[t.name]) <= 1.0]
