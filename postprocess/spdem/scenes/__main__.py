@@ -224,6 +224,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
     return demo(Path(args.out), work=Path(args.work), loads=args.loads, temperatures=args.temperatures,
                 extra_temperatures=args.extra_temperatures, extra_loads=args.extra_loads,
                 nprocs=args.np, jobs=args.jobs, budget=args.budget, reduced_set=args.set, paper_set=args.paper_set,
+                creep_set=args.creep_set,
                 bed_values={"max_time": args.bed_max_time, **_pairs(args.bed_set, "bed-set")},
                 load_values={"max_time": args.load_max_time, **_pairs(args.load_set, "load-set")})
 
@@ -329,6 +330,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--set", default="reduced5", help="parameter set of the reduced scale (calibrated at its resolution)")
     p.add_argument("--paper-set", default=None, help="parameter set of the paper-scale specimens (default: paper, "
                                                      "else table1)")
+    p.add_argument("--creep-set", default=None, help="parameter set of a third specimen column, the reduced scale with its "
+                                                     "bonds' creep fitted (default: reduced5_visco where shipped; '': none); "
+                                                     "the bed keeps --set")
     p.add_argument("--temperatures", type=float, nargs="+", default=[35.0])
     p.add_argument("--loads", type=float, nargs="+", default=[0.0, 0.5, 1.4, 2.8, 4.7])
     p.add_argument("--extra-temperatures", type=float, nargs="*", default=[37.0, 39.0],

@@ -219,10 +219,13 @@ def _contact_patches(frames: dict[str, Any], cases: list[dict], summary: dict[st
         notes.append(f"contact patches skipped: {type(exc).__name__}: {exc}")
 
 
+SCALE_LABELS = {"reduced": "reduced scale", "reduced_creep": "reduced scale, bonds creep", "paper": "paper scale"}
+
+
 def _scale_dirs(work: Path) -> dict[str, Path]:
-    """Specimen folders: work/reduced and work/paper (the demo), or work itself (tensile/ and
-    compression/ directly in it)."""
-    found = {k: work / k for k in ("reduced", "paper") if (work / k / "tensile").is_dir() or (work / k / "compression").is_dir()}
+    """Specimen folders: work/reduced, work/reduced_creep and work/paper (the demo), or work
+    itself (tensile/ and compression/ directly in it)."""
+    found = {k: work / k for k in SCALE_LABELS if (work / k / "tensile").is_dir() or (work / k / "compression").is_dir()}
     if not found and ((work / "tensile").is_dir() or (work / "compression").is_dir()):
         found["reduced"] = work
     return found
@@ -367,7 +370,7 @@ def summary_markdown(s: dict[str, Any], timing_file: Path | None = None) -> str:
     head = ["quantity", "paper", "target"]
     for scale, e in scales.items():
         rec = e.get("set") or {}
-        head.append(f"{scale} scale (set {rec.get('name', '-')})")
+        head.append(f"{SCALE_LABELS.get(scale, scale)} (set {rec.get('name', '-')})")
     L += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for t in s.get("targets", []):
         row = [t["what"].split(":")[0], _value(t["name"], t["paper"]), _tolerance(t)]
@@ -386,7 +389,7 @@ def summary_markdown(s: dict[str, Any], timing_file: Path | None = None) -> str:
     for scale, e in scales.items():
         c = e.get("compression")
         if c:
-            L.append(f"\n{scale} scale compression: broken bonds per sub-particle at 40 % {_fmt(c['broken_per_particle_at_40'])} "
+            L.append(f"\n{SCALE_LABELS.get(scale, scale)} compression: broken bonds per sub-particle at 40 % {_fmt(c['broken_per_particle_at_40'])} "
                      f"(paper: few), maximum {_fmt(c['max_stress'], 'Pa')} at {_fmt(c['strain_at_max'], '%')}.")
     if b:
         L += ["", f"Bed: {b['n_agg']} agglomerates x {b['atoms'] // max(1, b['n_agg'])} sub-particles, at rest after "

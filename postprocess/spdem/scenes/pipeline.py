@@ -158,6 +158,9 @@ def effects_saving(out: Path, scene: str = "tensile", repeats: int = 2, nprocs: 
     return res
 
 
+CREEP_SET = "reduced5_visco"     # the demo's third specimen column: the reduced set with its bonds' creep fitted
+
+
 def _log(msg: str) -> None:
     print(f"[demo {time.strftime('%H:%M:%S')}] {msg}", file=sys.stderr, flush=True)
 
@@ -165,12 +168,14 @@ def _log(msg: str) -> None:
 def demo(out: Path, work: Path, loads: list[float], temperatures: list[float], extra_temperatures: list[float],
          extra_loads: list[float], nprocs: int = 2, jobs: int = 2, budget: float = 1200.0,
          bed_values: dict | None = None, load_values: dict | None = None, reduced_set: str = "reduced5",
-         paper_set: str | None = None) -> int:
+         paper_set: str | None = None, creep_set: str | None = None) -> int:
     """The reduced-scale reproduction end to end; returns 0 if every run succeeded.
 
     1. specimens and the bed, all at once (``jobs`` at a time): tensile and compression with the
        calibrated reduced set and with the paper-scale set (Table 1 kept), the bed of 136
-       agglomerates with the reduced set;
+       agglomerates with the reduced set; and the specimens with ``creep_set`` (the reduced
+       resolution with its bonds' creep fitted too: default reduced5_visco where it is shipped,
+       "" none), a column of its own (the bed keeps the reduced set: the paper's model);
     2. one softening ramp per temperature, then every load branching from it;
     3. more temperatures if the time budget allows; 4. numbers, plots, pictures, summary."""
     from .analysis import postprocess
@@ -182,7 +187,9 @@ def demo(out: Path, work: Path, loads: list[float], temperatures: list[float], e
     work.mkdir(parents=True, exist_ok=True)
     if paper_set is None:
         paper_set = "paper" if _set_exists("paper") else "table1"
-    for name in (reduced_set, paper_set):
+    if creep_set is None:
+        creep_set = CREEP_SET if _set_exists(CREEP_SET) else ""
+    for name in (reduced_set, paper_set, *([creep_set] if creep_set else [])):
         set_path(name)          # a clear error now rather than after the first runs
     timing: dict[str, float] = {}
     failures: list[str] = []
@@ -194,7 +201,8 @@ def demo(out: Path, work: Path, loads: list[float], temperatures: list[float], e
     # 1. specimens (both scales) and the bed, in one pool
     t = time.time()
     dirs = []
-    for scale, sname in (("reduced", reduced_set), ("paper", paper_set)):
+    columns = [("reduced", reduced_set), *([("reduced_creep", creep_set)] if creep_set else []), ("paper", paper_set)]
+    for scale, sname in columns:
         for scene, extra in (("tensile", {"strain_max": 0.1}), ("compression", {})):
             d = work / scale / scene
             if not (d / "done.json").is_file():

@@ -1,0 +1,27 @@
+"""The demo's table: one column per specimen set (reduced, reduced with creep, paper), each
+number marked met or missed against the target and fitted or predicted by its set."""
+
+from __future__ import annotations
+
+from spdem.scenes.analysis import summary_markdown
+from spdem.scenes.calibrate import TARGETS
+
+
+def _targets() -> list[dict]:
+    return [dict(name=t.name, paper=t.paper, tolerance=t.tolerance, kind=t.kind, what=t.what) for t in TARGETS]
+
+
+def test_each_set_has_its_column_and_its_marks() -> None:
+    fitted = {"name": "reduced5_visco", "fitted_to": ["tensile_max"]}
+    s = {"targets": _targets(), "scales": {
+        "reduced": {"set": {"name": "reduced5", "fitted_to": []}, "numbers": {"tensile_max": 3.6e5}},
+        "reduced_creep": {"set": fitted, "numbers": {"tensile_max": 5.0e5}},
+        "paper": {"set": {"name": "paper"}, "numbers": {}}}}
+    md = summary_markdown(s)
+    head = next(line for line in md.splitlines() if line.startswith("| quantity"))
+    assert head.split(" | ")[3:] == ["reduced scale (set reduced5)", "reduced scale, bonds creep (set reduced5_visco)",
+                                     "paper scale (set paper) |"]
+    row = next(line for line in md.splitlines() if line.startswith("| maximum tensile stress")).split(" | ")
+    assert row[3] == "3.6e+05 Pa: missed, predicted"      # -27 % against 4.9e5 +- 10 %
+    assert row[4] == "5e+05 Pa: met, fitted"
+    assert row[5] == "- |"
