@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from spdem.scenes.calibrate import SPACE_COARSE, TARGETS, Target, bed_comment, calibrate, score, space_for, whole_fraction
+from spdem.scenes.calibrate import SPACE_COARSE, TARGETS, Target, bed_comment, calibrate, score, shipped_twins, space_for, whole_fraction
 from spdem.scenes.errors import SceneError
 from spdem.scenes.psets import load_set
 
@@ -111,3 +111,16 @@ def test_a_study_of_another_envelope_is_moved_aside(tmp_path: Path) -> None:
     keep_study_of_envelope(tmp_path, -0.0833, notes.append)
     assert not (tmp_path / "study.db").exists() and (tmp_path / "study_envelope-0.1442.db").is_file()
     assert "moved aside" in notes[0]
+
+
+def test_a_study_reuses_a_shipped_template_that_is_byte_identical(tmp_path: Path) -> None:
+    shipped, new = tmp_path / "reduced5", tmp_path / "reduced5_visco"
+    for d in (shipped, new):
+        d.mkdir()
+        (d / "sphere_R5.5mm.txt").write_text("1 0 0 0 0.001\n")
+    (new / "cylinder_R5.5mm.txt").write_text("a structure of its own\n")
+    got = shipped_twins({"sphere_R5_5mm": new / "sphere_R5.5mm.txt", "cylinder_R5_5mm": new / "cylinder_R5.5mm.txt"})
+    assert got == {"sphere_R5_5mm": shipped / "sphere_R5.5mm.txt", "cylinder_R5_5mm": new / "cylinder_R5.5mm.txt"}
+    assert sorted(f.name for f in new.iterdir()) == ["cylinder_R5.5mm.txt"]
+    (new / "cylinder_R5.5mm.txt").write_text("1 0 0 0 0.001\n")        # now a twin of nothing: kept
+    assert shipped_twins({"c": new / "cylinder_R5.5mm.txt"}) == {"c": new / "cylinder_R5.5mm.txt"}

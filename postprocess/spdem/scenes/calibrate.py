@@ -85,6 +85,24 @@ def _targets() -> list[Target]:
 TARGETS = _targets()
 
 
+def shipped_twins(templates: dict[str, Path]) -> dict[str, Path]:
+    """The templates, each replaced by a byte-identical one of another shipped folder
+    (templates/agglomerates/*/: the same resolution and envelope as another set's, e.g. a
+    study of more laws at reduced5's structure), whose own copy is then deleted: one file
+    for one structure."""
+    out = dict(templates)
+    for key, path in templates.items():
+        twin = next((f for f in sorted(path.parent.parent.glob(f"*/{path.name}"))
+                     if f.parent != path.parent and f.read_bytes() == path.read_bytes()), None)
+        if twin is not None:
+            path.unlink()
+            out[key] = twin
+    for folder in {p.parent for p in templates.values()}:
+        if folder.is_dir() and not any(folder.iterdir()):
+            folder.rmdir()
+    return out
+
+
 # --------------------------------------------------------------------------- search spaces
 @dataclass(frozen=True)
 class Dim:
@@ -490,8 +508,8 @@ def calibrate(set_out: str, resolution: float, trials: int, out: Path, jobs: int
     tdir = sets_dir.parent / "templates" / "agglomerates" / set_out
     from .pipeline import make_smooth_templates
     made = make_smooth_templates(sv["scale"], sv.get("sub_per_radius"), install=False, out=tdir, envelope=envelope)
-    templates = {template_key(m["shape"], m["nominal_radius"]): Path(m["template"]) for m in made.values()}
-    log(f"templates (envelope {envelope:g}) in {tdir}")
+    templates = shipped_twins({template_key(m["shape"], m["nominal_radius"]): Path(m["template"]) for m in made.values()})
+    log(f"templates (envelope {envelope:g}): {sorted({str(p.parent) for p in templates.values()})}")
 
     # ---- stage 2: bond parameters
     laws = tuple(laws)

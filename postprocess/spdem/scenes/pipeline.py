@@ -201,9 +201,13 @@ def demo(out: Path, work: Path, loads: list[float], temperatures: list[float], e
     # 1. specimens (both scales) and the bed, in one pool
     t = time.time()
     dirs = []
+    # the tensile curve sampled as the calibration samples it (the end of linearity moves with the
+    # sampling: 1.75e5 Pa every 0.05 % strain, 1.82e5 every 0.1 %, the same run of reduced5)
+    from .calibrate import SPECIMEN_SETTINGS
+    sampling = {"output_strain": SPECIMEN_SETTINGS["tensile"]["output_strain"]}
     columns = [("reduced", reduced_set), *([("reduced_creep", creep_set)] if creep_set else []), ("paper", paper_set)]
     for scale, sname in columns:
-        for scene, extra in (("tensile", {"strain_max": 0.1}), ("compression", {})):
+        for scene, extra in (("tensile", {"strain_max": 0.1, **sampling}), ("compression", {})):
             d = work / scale / scene
             if not (d / "done.json").is_file():
                 render(scene, {"set": sname, **extra}, d)
