@@ -7,7 +7,7 @@
 #   make decks     re-render decks/ from templates/
 #   make validate  long validation runs -> docs/validation.md (not part of the suite)
 #   make bench     benchmarks -> docs/performance.md (not part of the suite)
-#   make calibrate the fitted parameter sets sets/reduced5, reduced7, paper_fitted (hours; resumable)
+#   make calibrate the fitted parameter sets sets/reduced5, reduced5_visco, reduced7, paper_fitted (hours; resumable)
 SHELL := /bin/bash
 PY    := .venv/bin/python
 LMP   := build/bin/liggghts
@@ -58,6 +58,7 @@ bench: liggghts venv
 # Each study resumes from results/calibrate/NAME/study.db; the set is written at the end.
 calibrate: liggghts venv
 	$(PY) -m spdem.scenes calibrate --set-out reduced5 --resolution 5 --trials 300 --jobs 1 --enqueue sets/calibration/reduced5_start.json
+	$(PY) -m spdem.scenes calibrate --set-out reduced5_visco --resolution 5 --trials 150 --jobs 1 --envelope 0.0688 --laws creep --enqueue sets/calibration/reduced5_visco_start.json
 	$(PY) -m spdem.scenes calibrate --set-out reduced7 --resolution 7 --trials 150 --jobs 1 --enqueue sets/calibration/reduced7_start.json
 	$(PY) -m spdem.scenes calibrate --set-out paper_fitted --resolution 10 --trials 24 --jobs 1 --enqueue sets/calibration/paper_start.json
 

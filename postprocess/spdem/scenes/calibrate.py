@@ -500,6 +500,7 @@ def calibrate(set_out: str, resolution: float, trials: int, out: Path, jobs: int
 
     # ---- stage 1: structure
     bed_points: list[tuple[float, float]] = []
+    envelope_given = envelope is not None
     if envelope is None:
         if bed and not paper_scale:
             envelope, bed_points = fit_envelope(resolution, out / "bed", PAPER.bed_initial_porosity, log)
@@ -581,6 +582,7 @@ def calibrate(set_out: str, resolution: float, trials: int, out: Path, jobs: int
     meta = {
         "name": set_out, "resolution": float(resolution), "fitted_to": fitted,
         "made_by": f"python -m spdem.scenes calibrate --set-out {set_out} --resolution {resolution:g} --trials {trials}"
+                   + (f" --envelope {envelope:g}" if envelope_given else "")
                    + "".join(f" --laws {law}" for law in laws) + (f" --enqueue {enqueue_file}" if enqueue_file else ""),
         "note": ("Table 1 kept (K_N, R_NB, R_TB, mu); fitted: what the paper leaves open" if paper_scale
                  else "every micro-parameter re-fitted at this resolution (Table 1 rescaled as the start)")
@@ -595,6 +597,7 @@ def calibrate(set_out: str, resolution: float, trials: int, out: Path, jobs: int
                 "Met: " + (", ".join(met) or "none") + "; missed: " + (", ".join(missed) or "none") + ".",
                 "Best trial's numbers: " + ", ".join(f"{k} {_fmt(numbers.get(k))}" for k in errors) + ".",
                 *bed_comment(envelope, bed_points, PAPER.bed_initial_porosity),
+                *([f"Structure: envelope {envelope:g} r_i given (not fitted in this study)."] if envelope_given else []),
                 f"Study: {out} ({len(study.trials)} trials). Regenerate: make calibrate."]
     # template paths relative to the repository when they are in it (the shipped sets), else absolute
     path = write_set(sets_dir / f"{set_out}.toml", meta, params,
