@@ -73,8 +73,10 @@ def test_creep_adds_its_dimensions_and_only_then() -> None:
     names = [d.name for d in space_for(5, ("creep",))]
     assert names[:len(SPACE_COARSE)] == [d.name for d in SPACE_COARSE]
     assert names[len(SPACE_COARSE):] == ["creep_time", "creep_yield", "creep_max_stretch"]
-    with pytest.raises(SceneError, match="laws"):
-        space_for(5, ("plasticity",))
+    assert [d.lo for d in space_for(5, ("bingham",)) if d.name == "creep_yield"] == [0.3]
+    for bad in (("plasticity",), ("creep", "bingham")):
+        with pytest.raises(SceneError, match="laws"):
+            space_for(5, bad)
 
 
 @pytest.mark.slow

@@ -298,8 +298,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--envelope", type=float, default=None, help="skip the bed stage: use this envelope offset (r_i)")
     p.add_argument("--no-bed", action="store_true", help="skip the bed stage (envelope 0)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
-    p.add_argument("--laws", nargs="*", default=[], choices=["creep"],
-                   help="extra bond laws searched too (creep: tau0, yield, max stretch of hooke_bond's creep); default: none")
+    p.add_argument("--laws", nargs="*", default=[], choices=["creep", "bingham"],
+                   help="extra bond laws searched too (creep: tau0, yield 0-0.5, max stretch of hooke_bond's creep; "
+                        "bingham: the same with the yield 0.3-0.9); default: none")
     p.add_argument("--enqueue", default=None, help="JSON file: a list of trial parameter dicts to try first "
                                                    "(names as in trials.csv, e.g. kn_factor, strength_weibull)")
     add_arguments(p)
@@ -328,8 +329,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="results/demo", help="results folder")
     p.add_argument("--work", default="results/demo/runs", help="run directories")
     p.add_argument("--set", default="reduced5", help="parameter set of the reduced scale (calibrated at its resolution)")
-    p.add_argument("--paper-set", default=None, help="parameter set of the paper-scale specimens (default: paper, "
-                                                     "else table1)")
+    p.add_argument("--paper-set", default=None, help="parameter set of the paper-scale specimens (default: paper_fitted "
+                                                     "where shipped, else paper, else table1)")
     p.add_argument("--creep-set", default=None, help="parameter set of a third specimen column, the reduced scale with its "
                                                      "bonds' creep fitted (default: reduced5_visco where shipped; '': none); "
                                                      "the bed keeps --set")

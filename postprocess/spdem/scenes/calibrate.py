@@ -145,11 +145,17 @@ SPACE_CREEP = [
 # fixed with creep: linear (n = 1), and tau = tau0 f^-0.5, the contact time's own temperature
 # scaling (100 contact times at every temperature); the specimens at 30 C (f = 1) cannot fit q
 CREEP_FIXED = {"creep_exponent": -0.5, "creep_stress_exponent": 1.0}
-LAWS = {"creep": (SPACE_CREEP, CREEP_FIXED)}
+# ``--laws bingham``: the same with the yield at least 0.3 of the strengths, so that a bond under
+# a lasting load below it holds (with ``creep`` the fit chose a yield near 0: a Maxwell bond
+# whose strength is viscous, proportional to the pull speed; docs/validation.md)
+SPACE_BINGHAM = [SPACE_CREEP[0], Dim("creep_yield", 0.3, 0.9, log=False), SPACE_CREEP[2]]
+LAWS = {"creep": (SPACE_CREEP, CREEP_FIXED), "bingham": (SPACE_BINGHAM, CREEP_FIXED)}
 
 
 def space_for(resolution: float, laws: tuple[str, ...] = ()) -> list[Dim]:
     base = SPACE_PAPER if math.isclose(resolution, P.PAPER_R_AGG / P.PAPER_R_SUB) else SPACE_COARSE
+    if {"creep", "bingham"} <= set(laws):
+        raise SceneError("laws", "creep and bingham are one law searched over two yield ranges: give one")
     return base + [d for law in laws for d in law_space(law)[0]]
 
 
@@ -587,7 +593,7 @@ def calibrate(set_out: str, resolution: float, trials: int, out: Path, jobs: int
         "note": ("Table 1 kept (K_N, R_NB, R_TB, mu); fitted: what the paper leaves open" if paper_scale
                  else "every micro-parameter re-fitted at this resolution (Table 1 rescaled as the start)")
                 + ("; bond creep searched too (tau0, yield, max stretch; n = 1 and q = -0.5 fixed, not fitted: "
-                   "the specimens run at 30 C)" if "creep" in laws else ""),
+                   "the specimens run at 30 C)" if {"creep", "bingham"} & set(laws) else ""),
         "envelope": envelope, "best_trial": best.number, "score": round(best.value, 4),
     }
     met = [t.name for t in TARGETS if abs(errors[t.name]) <= 1.0]

@@ -186,7 +186,7 @@ def demo(out: Path, work: Path, loads: list[float], temperatures: list[float], e
     out.mkdir(parents=True, exist_ok=True)
     work.mkdir(parents=True, exist_ok=True)
     if paper_set is None:
-        paper_set = "paper" if _set_exists("paper") else "table1"
+        paper_set = next((n for n in ("paper_fitted", "paper") if _set_exists(n)), "table1")
     if creep_set is None:
         creep_set = CREEP_SET if _set_exists(CREEP_SET) else ""
     for name in (reduced_set, paper_set, *([creep_set] if creep_set else [])):
