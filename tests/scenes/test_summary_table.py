@@ -25,3 +25,8 @@ def test_each_set_has_its_column_and_its_marks() -> None:
     assert row[3] == "3.6e+05 Pa: missed, predicted"      # -27 % against 4.9e5 +- 10 %
     assert row[4] == "5e+05 Pa: met, fitted"
     assert row[5] == "- |"
+    s["bed"] = {"porosity": 0.404, "set": {"name": "reduced5", "fitted_to": ["bed_initial_porosity (through the envelope offset)"]},
+                "n_agg": 136, "atoms": 8568, "settle_time": 0.065, "at_rest": True}
+    bed = next(line for line in summary_markdown(s).splitlines() if line.startswith("| bed initial porosity")).split(" | ")
+    assert bed[3:] == ["0.404: met, fitted", "- (the bed is made of the first column's set)",
+                       "- (docs/validation.md: the paper-scale bed) |"]

@@ -384,7 +384,8 @@ def summary_markdown(s: dict[str, Any], timing_file: Path | None = None) -> str:
         ok = "met" if abs(b["porosity"] - PAPER.bed_initial_porosity) <= tol else "missed"
         row = ["bed initial porosity (eq. 6, H_bed where a plate laid on the bed rests)", f"{PAPER.bed_initial_porosity}",
                f"+-{tol}", f"{b['porosity']:.3f}: {ok}, {_fitted(b.get('set'), 'bed_initial_porosity')}"]
-        row += ["- (docs/validation.md: the paper-scale bed)"] * (len(head) - 4)
+        row += ["- (docs/validation.md: the paper-scale bed)" if scale == "paper" else "- (the bed is made of the first column's set)"
+                for scale in list(scales)[1:]]
         L.append("| " + " | ".join(row) + " |")
     for scale, e in scales.items():
         c = e.get("compression")
