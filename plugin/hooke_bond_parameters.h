@@ -122,6 +122,7 @@ enum NumberKeyword {
   CREEP_MIN_LENGTH,       // the rest length never creeps below this fraction of its formed length
   CREEP_STRESS_EXPONENT,  // Norton exponent n of the creep rate (1: linear, a Maxwell dashpot)
   CREEP_SHEAR_YIELD,      // the tangential spring creeps beyond this fraction of R_TB (-1: CREEP_YIELD)
+  CREEP_HARDENING,        // the normal yield force rises by this x K_N x the crept length (0: none)
   ADHESION_AGE,           // new contacts bond after touching this long (s)
   ADHESION_STRENGTH,      // strength of a bond formed by adhesion, fraction of R_NB, R_TB
   N_NUMBER_KEYWORDS
@@ -153,6 +154,7 @@ inline const NumberSpec &number_spec(int k)
     { "bondCreepMinLength",      1.0,   0.0,     true,  "> 0 and <= 1 (a fraction of the bond's formed length)" },
     { "bondCreepStressExponent", 1.0,   1.0,     false, ">= 1 (Norton exponent n of the creep rate; 1: linear)" },
     { "bondCreepShearYield",     -1.0,  -1.0,    false, ">= 0 (a fraction of the bond's R_TB), or -1: bondCreepYield's value" },
+    { "bondCreepHardening",      0.0,   0.0,     false, ">= 0 (the hardening modulus, a fraction of K_N; 0: none)" },
     { "adhesionAge",             0.0,   0.0,     false, ">= 0 (s)" },
     { "adhesionStrength",        0.5,   0.0,     true,  "> 0 (a fraction of R_NB and R_TB)" },
   };

@@ -154,6 +154,7 @@ namespace ContactModels
       opt.creep_max_stretch = keywords.number[CREEP_MAX_STRETCH];
       opt.creep_min_length = keywords.number[CREEP_MIN_LENGTH];
       opt.creep_n = keywords.number[CREEP_STRESS_EXPONENT];
+      opt.creep_hardening = keywords.number[CREEP_HARDENING];
       const double shear_yield = keywords.number[CREEP_SHEAR_YIELD];
       if (shear_yield < 0.0 && shear_yield != -1.0)
         refuse("model hooke/bond: bondCreepShearYield %g must be >= 0 (a fraction of R_TB) or -1 (bondCreepYield's value)",
@@ -508,6 +509,11 @@ namespace ContactModels
     // The same for the shear spring with K_T and R_TB (eta_t = tau K_T). A rest length never
     // creeps below bondCreepMinLength times the bond's formed length (default 1: tension and
     // shear creep, compression does not; below 1 the agglomerate may densify, so far).
+    // Linear hardening (bondCreepHardening h >= 0): the normal yield force rises with the crept
+    // length, F_y = c_y F_s + h K_N |d0 - d0_formed|, so a bond pulled slowly (tau short against
+    // the loading) follows the tangent stiffness K_N h / (1 + h) beyond its yield up to its
+    // strength (elasto-plastic with linear hardening); under a constant force F it creeps until
+    // F_y = F. The shear spring has no hardening.
     inline double relaxed(double X, double Fs) const
     {
       if (opt.creep_n == 1.0) return X * pass.creep_decay;
@@ -520,10 +526,16 @@ namespace ContactModels
       return X * pow(1.0 + m * pass.creep_dt_tau * pow(X / Fs, m), -1.0 / m);
     }
 
+    inline double hardened(const double *hist, const Coefficients & c) const
+    {
+      return opt.creep_hardening > 0.0 ? opt.creep_hardening * c.kn * fabs(hist[h_length] - hist[h_length0]) : 0.0;
+    }
+
     __attribute__((noinline)) void creep(double *hist, double r, const Coefficients & c) const
     {
       const double w = h_strength >= 0 ? hist[h_strength] : 1.0;
-      const double Fs = w * c.strength_n, Fy = opt.creep_yield * Fs;
+      const double Fs = w * c.strength_n;
+      const double Fy = opt.creep_yield * Fs + hardened(hist, c);
       const double F = c.kn * (hist[h_length] - r);        // > 0 compression
       if (F > Fy)       hist[h_length] = r + (Fy + relaxed(F - Fy, Fs)) / c.kn;
       else if (F < -Fy) hist[h_length] = r + (-Fy - relaxed(-F - Fy, Fs)) / c.kn;
@@ -827,6 +839,7 @@ namespace ContactModels
       uint64_t strength_seed;
       double creep_time, creep_exponent, creep_yield, creep_max_stretch, creep_min_length, creep_n;   // creep, off at 0
       double creep_shear_yield;   // the tangential spring's yield, a fraction of R_TB (creep_yield unless given)
+      double creep_hardening;     // the normal yield's rise per crept length, a fraction of K_N (0: none)
       bool adhesion;
       double adhesion_age, adhesion_strength;
     } opt;

@@ -134,3 +134,16 @@ def test_shear_creep_yield_of_its_own(liggghts: Path, tmp_path: Path, shear_yiel
 
     assert abs(own["ft"][-1]) == pytest.approx(maxwell(shear_yield), rel=0.01)
     assert abs(half["ft"][-1]) == pytest.approx(maxwell(0.5), rel=0.01)
+
+
+@pytest.mark.parametrize("h", [1.0, 2.0])
+def test_hardening_stops_the_creep_where_the_yield_has_risen_to_the_pull(liggghts: Path, tmp_path: Path, h: float) -> None:
+    """bondCreepHardening h: F_y = c_y R_NB + h K_N (d0 - d0_formed), so under a constant pull F the
+    pair creeps by (F - c_y R_NB)/(h K_N) and stops (time constant tau/h): its gap ends at
+    F/K_N + (F - c_y R_NB)/(h K_N); without hardening it would creep on at (F - F_y)/eta."""
+    force = 1.2
+    run_deck("pair_creep.in", tmp_path, {"Fpull": force, "gn": GN, "steps": 60000,
+                                         "pair_extra": f"bondCreepTime 1e-3 bondCreepYield 0.5 bondCreepHardening {h:g}"})
+    t = read_table(tmp_path / "creep.txt")
+    assert t["gap"][-1] == pytest.approx(force / KN + (force - YIELD * RNB) / (h * KN), rel=0.005)
+    assert creep_rate(t, after=5.5e-3) < 1e-2 * (force - YIELD * RNB) / (TAU * KN), "it has (all but) stopped"

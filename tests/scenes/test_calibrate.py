@@ -74,7 +74,8 @@ def test_creep_adds_its_dimensions_and_only_then() -> None:
     assert names[:len(SPACE_COARSE)] == [d.name for d in SPACE_COARSE]
     assert names[len(SPACE_COARSE):] == ["creep_time", "creep_yield", "creep_max_stretch"]
     assert [d.lo for d in space_for(5, ("bingham",)) if d.name == "creep_yield"] == [0.3]
-    for bad in (("plasticity",), ("creep", "bingham")):
+    assert "creep_hardening" in [d.name for d in space_for(5, ("hardening",))]
+    for bad in (("plasticity",), ("creep", "bingham"), ("bingham", "hardening")):
         with pytest.raises(SceneError, match="laws"):
             space_for(5, bad)
 

@@ -298,9 +298,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--envelope", type=float, default=None, help="skip the bed stage: use this envelope offset (r_i)")
     p.add_argument("--no-bed", action="store_true", help="skip the bed stage (envelope 0)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
-    p.add_argument("--laws", nargs="*", default=[], choices=["creep", "bingham"],
+    p.add_argument("--laws", nargs="*", default=[], choices=["creep", "bingham", "hardening"],
                    help="extra bond laws searched too (creep: tau0, yield 0-0.5, max stretch of hooke_bond's creep; "
-                        "bingham: the same with the yield 0.3-0.9); default: none")
+                        "bingham: the same with the yield 0.3-0.9; hardening: a short tau, yield 0.1-0.6 and the "
+                        "linear hardening); default: none")
     p.add_argument("--enqueue", default=None, help="JSON file: a list of trial parameter dicts to try first "
                                                    "(names as in trials.csv, e.g. kn_factor, strength_weibull)")
     add_arguments(p)

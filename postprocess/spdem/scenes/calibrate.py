@@ -149,13 +149,21 @@ CREEP_FIXED = {"creep_exponent": -0.5, "creep_stress_exponent": 1.0}
 # a lasting load below it holds (with ``creep`` the fit chose a yield near 0: a Maxwell bond
 # whose strength is viscous, proportional to the pull speed; docs/validation.md)
 SPACE_BINGHAM = [SPACE_CREEP[0], Dim("creep_yield", 0.3, 0.9, log=False), SPACE_CREEP[2]]
-LAWS = {"creep": (SPACE_CREEP, CREEP_FIXED), "bingham": (SPACE_BINGHAM, CREEP_FIXED)}
+# ``--laws hardening``: elasto-plastic bonds with linear hardening (bondCreepHardening h): a short
+# tau (100-500 contact times, against the test's 12 ms) makes the flow nearly rate-independent,
+# the yield (0.1-0.6 of the strengths) bends the curve and the hardening (0.03-3 K_N) lets it
+# rise on to the bonds' strength
+SPACE_HARDENING = [Dim("creep_time", 2.0e-3, 1.0e-2), Dim("creep_yield", 0.1, 0.6, log=False),
+                   Dim("creep_hardening", 0.03, 3.0), SPACE_CREEP[2]]
+LAWS = {"creep": (SPACE_CREEP, CREEP_FIXED), "bingham": (SPACE_BINGHAM, CREEP_FIXED),
+        "hardening": (SPACE_HARDENING, CREEP_FIXED)}
 
 
 def space_for(resolution: float, laws: tuple[str, ...] = ()) -> list[Dim]:
     base = SPACE_PAPER if math.isclose(resolution, P.PAPER_R_AGG / P.PAPER_R_SUB) else SPACE_COARSE
-    if {"creep", "bingham"} <= set(laws):
-        raise SceneError("laws", "creep and bingham are one law searched over two yield ranges: give one")
+    if len({"creep", "bingham", "hardening"} & set(laws)) > 1:
+        raise SceneError("laws", "creep, bingham and hardening are one law (the bonds' creep) searched over "
+                                 "different ranges: give one")
     return base + [d for law in laws for d in law_space(law)[0]]
 
 
@@ -188,7 +196,7 @@ def trial_values(dims: list[Dim], suggest: Callable[[Dim], float], mat: P.Materi
 
 
 # --------------------------------------------------------------------------- one trial
-CREEP_KEYS = ("creep_time", "creep_exponent", "creep_yield", "creep_stress_exponent", "creep_max_stretch")
+CREEP_KEYS = ("creep_time", "creep_exponent", "creep_yield", "creep_stress_exponent", "creep_max_stretch", "creep_hardening")
 FAILED_SCORE = 1.0e3     # a trial whose runs or analysis failed
 SPECIMEN_SETTINGS = {
     "tensile": {"strain_max": 0.10, "dump_strains": "", "output_strain": 0.0005, "stop_fraction": 0.05},   # a broken specimen stops
@@ -593,7 +601,7 @@ def calibrate(set_out: str, resolution: float, trials: int, out: Path, jobs: int
         "note": ("Table 1 kept (K_N, R_NB, R_TB, mu); fitted: what the paper leaves open" if paper_scale
                  else "every micro-parameter re-fitted at this resolution (Table 1 rescaled as the start)")
                 + ("; bond creep searched too (tau0, yield, max stretch; n = 1 and q = -0.5 fixed, not fitted: "
-                   "the specimens run at 30 C)" if {"creep", "bingham"} & set(laws) else ""),
+                   "the specimens run at 30 C)" if {"creep", "bingham", "hardening"} & set(laws) else ""),
         "envelope": envelope, "best_trial": best.number, "score": round(best.value, 4),
     }
     met = [t.name for t in TARGETS if abs(errors[t.name]) <= 1.0]

@@ -123,6 +123,8 @@ COMMON: dict[str, Param] = {
                                      "(bondCreepShearYield; default: creep_yield)", nonneg=True),
     "creep_stress_exponent": Param(1.0, "bond creep: Norton exponent n, rate (X/eta)(X/(w R_NB))^(n-1) of the force X "
                                         "beyond yield (bondCreepStressExponent; 1: linear)", positive=True),
+    "creep_hardening": Param(0.0, "bond creep: the normal yield force rises by this x K_N x the crept length (linear "
+                                   "hardening, bondCreepHardening; 0: none)", nonneg=True),
     "creep_max_stretch": Param(0.2, "bond creep: a bond crept beyond (1 + this) of its formed length breaks (bondCreepMaxStretch)", positive=True),
     "creep_min_length": Param(1.0, "bond creep: a rest length never creeps below this fraction of the formed length "
                                    "(bondCreepMinLength; 1: compression does not creep)", positive=True),
@@ -293,6 +295,8 @@ def pair_laws(v: dict[str, Any]) -> str:
             words.append(f"bondCreepMinLength {g(v['creep_min_length'])}")
         if v["creep_shear_yield"] is not None:
             words.append(f"bondCreepShearYield {g(v['creep_shear_yield'])}")
+        if v["creep_hardening"] > 0:
+            words.append(f"bondCreepHardening {g(v['creep_hardening'])}")
     if v["adhesion"]:
         words.append(f"bondAdhesion on adhesionAge {g(v['adhesion_age'])} adhesionStrength {g(v['adhesion_strength'])}")
     return "".join(" " + w for w in words)
