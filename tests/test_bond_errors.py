@@ -33,6 +33,7 @@ def failure(tmp_path: Path, deck: str = "pair_pull.in", preamble: str = "", **va
     ({"pair_extra": "bondStrengthWeibull 0.3"}, "bondStrengthWeibull below 0.5"),
     ({"pair_extra": "bondStrengthWeibull 2 bondStrengthSeed 2.5"}, "bondStrengthSeed 2.5 is not an integer"),
     ({"pair_extra": "bondStrengthSeed -1"}, "bondStrengthSeed -1 is out of range"),
+    ({"pair_extra": "bondCreepTime 1e-3 bondCreepHardening -0.5"}, "bondCreepHardening -0.5 is out of range; it must be >= 0"),
 ])
 def test_bad_input_is_named(liggghts: Path, tmp_path: Path, variables: dict, message: str) -> None:
     out = failure(tmp_path, **variables)
