@@ -20,9 +20,8 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
 
-from spdem.plots import add_paper_marks, plot_porosity_vs_time  # noqa: E402
+from spdem.plots import plot_porosity_vs_time, plot_specimen_curves  # noqa: E402
 from spdem.scenes.analysis import read_table  # noqa: E402
 
 
@@ -43,25 +42,7 @@ def main(argv: list[str] | None = None) -> int:
         series = {label: (t["time"], t["porosity"]) for label, t in curves}
         print(f"wrote {plot_porosity_vs_time(series, args.out, title=args.title or 'Bed porosity (eq. 6)')}")
         return 0
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.2))
-    for label, t in curves:
-        ax.plot(100 * t["strain"], t["stress"] / 1e3, lw=1.2, label=label)
-        bx.plot(100 * t["strain"], t["broken"] / t["atoms"][0], lw=1.2, label=label)
-    add_paper_marks(ax, args.mode)
-    ax.set_xlabel("strain (%)")
-    ax.set_ylabel("engineering stress (kPa)")
-    ax.set_title(args.title or ("Tensile test" if args.mode == "tensile" else "Uniaxial compression"))
-    ax.set_xlim(left=0)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
-    bx.set_xlabel("strain (%)")
-    bx.set_ylabel("broken bonds per sub-particle")
-    bx.set_title("Broken bonds")
-    bx.set_xlim(left=0)
-    bx.grid(alpha=0.3)
-    fig.tight_layout()
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(args.out, dpi=120)
+    plot_specimen_curves(dict(curves), args.out, mode=args.mode, title=args.title)
     print(f"wrote {args.out}")
     return 0
 

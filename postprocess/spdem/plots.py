@@ -101,6 +101,32 @@ def plot_stress_strain(
     return _save(fig, out)
 
 
+def plot_specimen_curves(curves: dict[str, dict[str, np.ndarray]], out: StrPath,
+                         mode: Literal["tensile", "compression"] = "tensile", title: str | None = None) -> Path:
+    """Several specimen tables (columns strain, stress, broken, atoms: a scene's tensile.txt or
+    compression.txt) on one plot with the paper's marks, and their broken bonds per
+    sub-particle beside it: one line per label (e.g. one per parameter set)."""
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.2))
+    for label, t in curves.items():
+        e = 100 * np.asarray(t["strain"], dtype=np.float64)
+        ax.plot(e, np.asarray(t["stress"], dtype=np.float64) / 1e3, lw=1.2, label=label)
+        bx.plot(e, np.asarray(t["broken"], dtype=np.float64) / float(np.asarray(t["atoms"])[0]), lw=1.2, label=label)
+    add_paper_marks(ax, mode)
+    ax.set_xlabel("strain (%)")
+    ax.set_ylabel("engineering stress (kPa)")
+    ax.set_title(title or ("Tensile test" if mode == "tensile" else "Uniaxial compression"))
+    ax.set_xlim(left=0)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    bx.set_xlabel("strain (%)")
+    bx.set_ylabel("broken bonds per sub-particle")
+    bx.set_title("Broken bonds")
+    bx.set_xlim(left=0)
+    bx.grid(alpha=0.3)
+    fig.tight_layout()
+    return _save(fig, out)
+
+
 def plot_broken_bonds(strain: ArrayLike, broken: ArrayLike, out: StrPath, title: str = "Broken bonds") -> Path:
     """Total number of broken bonds against strain (%)."""
     fig, ax = plt.subplots(figsize=(6.4, 4.4))

@@ -3,6 +3,8 @@ number marked met or missed against the target and fitted or predicted by its se
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from spdem.scenes.analysis import summary_markdown
 from spdem.scenes.calibrate import TARGETS
 
@@ -30,3 +32,18 @@ def test_each_set_has_its_column_and_its_marks() -> None:
     bed = next(line for line in summary_markdown(s).splitlines() if line.startswith("| bed initial porosity")).split(" | ")
     assert bed[3:] == ["0.404: met, fitted", "- (the bed is made of the first column's set)",
                        "- (docs/validation.md: the paper-scale bed) |"]
+
+
+def test_every_column_gets_a_curve_on_one_plot(tmp_path: Path) -> None:
+    from spdem.scenes.analysis import _specimen_plots
+    head = "step strain stress broken atoms\n"
+    dirs = {}
+    for k, scale in enumerate(("reduced", "reduced_creep", "paper")):
+        d = tmp_path / scale / "tensile"
+        d.mkdir(parents=True)
+        (d / "tensile.txt").write_text(head + "".join(f"{i} {0.001 * i} {1e4 * (k + 1) * i} {i // 3} 656\n" for i in range(1, 20)))
+        dirs[scale] = tmp_path / scale
+    scales = {k: {"set": {"name": f"set{k}"}} for k in dirs}
+    made = _specimen_plots(dirs, scales, tmp_path / "out")
+    assert made == [str(tmp_path / "out" / "specimens_tensile.png")] and Path(made[0]).stat().st_size > 1000
+    assert _specimen_plots({"reduced": dirs["reduced"]}, scales, tmp_path / "one") == []    # one column: no plot

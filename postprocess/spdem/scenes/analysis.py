@@ -238,6 +238,19 @@ def _set_record(rundir: Path) -> dict | None:
     return json.loads(m.read_text()).get("context", {}).get("parameter_set")
 
 
+def _specimen_plots(dirs: dict[str, Path], scales: dict[str, Any], out: Path) -> list[str]:
+    """One plot per specimen test with every column's curve (its scale and set), when there
+    are at least two columns: out/specimens_tensile.png, out/specimens_compression.png."""
+    from spdem.plots import plot_specimen_curves
+    made = []
+    for scene in ("tensile", "compression"):
+        curves = {f"{SCALE_LABELS.get(k, k)} ({(scales[k].get('set') or {}).get('name', '-')})": read_table(d / scene / f"{scene}.txt")
+                  for k, d in dirs.items() if (d / scene / f"{scene}.txt").is_file()}
+        if len(curves) >= 2:
+            made.append(str(plot_specimen_curves(curves, out / f"specimens_{scene}.png", mode=scene)))
+    return made
+
+
 def loaded_runs(folders: Sequence[Path]) -> list[dict[str, Any]]:
     """The loaded bed runs (:func:`bed_case`) in ``folders`` (each a sweep folder: its run
     directories, the ramps left out; or one loaded run directory itself), in order of
@@ -290,6 +303,7 @@ def postprocess(work: Path, out: Path, effects: dict | None = None, sets: dict |
             results.setdefault(scale, {})["compression"] = cn["result"]
         scales[scale] = entry
     summary["scales"] = scales
+    summary["specimen_plots"] = _specimen_plots(_scale_dirs(work), scales, out)
     bed_dir = Path(bed) if bed is not None else work / "bed_generation"
     if (bed_dir / "bed.txt").is_file():
         summary["bed"] = {**bed_numbers(bed_dir)["numbers"], "set": _set_record(bed_dir)}
@@ -390,7 +404,7 @@ def summary_markdown(s: dict[str, Any], timing_file: Path | None = None) -> str:
     for scale, e in scales.items():
         c = e.get("compression")
         if c:
-            L.append(f"\n{SCALE_LABELS.get(scale, scale)} compression: broken bonds per sub-particle at 40 % {_fmt(c['broken_per_particle_at_40'])} "
+            L.append(f"\n{SCALE_LABELS.get(scale, scale)} compression: bonds lost per sub-particle at 40 % (a broken bond counted at both its sub-particles) {_fmt(c['broken_per_particle_at_40'])} "
                      f"(paper: few), maximum {_fmt(c['max_stress'], 'Pa')} at {_fmt(c['strain_at_max'], '%')}.")
     if b:
         L += ["", f"Bed: {b['n_agg']} agglomerates x {b['atoms'] // max(1, b['n_agg'])} sub-particles, at rest after "
@@ -417,5 +431,7 @@ def summary_markdown(s: dict[str, Any], timing_file: Path | None = None) -> str:
         L.append("")
     if s.get("notes"):
         L += ["## Notes", ""] + [f"- {n}" for n in s["notes"]] + [""]
+    if s.get("specimen_plots"):
+        L += ["Every column's specimen curves: " + ", ".join(f"`{x}`" for x in s["specimen_plots"]), ""]
     L += [f"Report with plots: `{s.get('report', '')}`", ""]
     return "\n".join(L)
