@@ -14,6 +14,8 @@ gravity (the deposition only makes a start close to rest, so the settling is sho
 from __future__ import annotations
 
 import math
+import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -92,7 +94,10 @@ def place_copies(template_xyz: np.ndarray, template_r: np.ndarray, centres: np.n
     placed: list[np.ndarray] = []
     allpts = np.zeros((0, 3))
     lim = 2 * rsub + clearance
-    for c in centres:
+    t0 = time.time()
+    for i, c in enumerate(centres):
+        if i and i % max(1, len(centres) // 10) == 0 and time.time() - t0 > 10.0:     # a fine template takes minutes
+            print(f"[deposit] {i} of {len(centres)} agglomerates placed ({time.time() - t0:.0f} s)", file=sys.stderr, flush=True)
         c = np.array(c, dtype=float)
         for attempt in range(100000):
             rot = random_rotation(rng)
