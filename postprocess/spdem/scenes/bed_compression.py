@@ -16,7 +16,7 @@ from . import params as P
 from .bed_generation import BED_RESTITUTION
 from .compression import write_plate
 from .errors import SceneError
-from .scene_base import Param, Scene, _steps, g
+from .scene_base import LAW_PARAMETERS, Param, Scene, _steps, g
 
 
 class BedCompression(Scene):
@@ -51,8 +51,7 @@ class BedCompression(Scene):
     # the material the bed was made of: taken from the bed unless given (then it must agree)
     INHERITED = ("set", "scale", "sub_per_radius", "kt_ratio", "kn", "rnb", "rtb", "mu", "restitution",
                  "rolling_factor", "twisting_factor", "shear_yield", "strength_weibull", "strength_seed",
-                 "creep_time", "creep_exponent", "creep_yield", "creep_stress_exponent", "creep_max_stretch", "creep_min_length", "creep_shear_yield", "creep_hardening", "adhesion", "adhesion_age",
-                 "adhesion_strength")
+                 *LAW_PARAMETERS)
 
     def resolve(self, given: dict[str, Any]) -> dict[str, Any]:
         bed = given.get("bed")

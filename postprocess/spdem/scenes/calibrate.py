@@ -40,6 +40,7 @@ import numpy as np
 from . import params as P
 from .errors import SceneError
 from .psets import SETS_DIR, template_key, write_set
+from .scene_base import LAW_PARAMETERS
 
 # --------------------------------------------------------------------------- targets
 @dataclass(frozen=True)
@@ -137,31 +138,30 @@ SPACE_PAPER = [         # the paper's resolution: Table 1 kept, only what the pa
 # coarsest resolution (t_c = 20 us at 5 per radius, shorter when finer) to the test's own time
 # (3 % strain in 12 ms); the yield as a fraction of the strengths; the stretch at which a crept
 # bond breaks (it bounds the elongation).
-SPACE_CREEP = [
-    Dim("creep_time", 2.0e-3, 0.1),
-    Dim("creep_yield", 0.0, 0.5, log=False),
-    Dim("creep_max_stretch", 0.02, 0.5),
-]
+CREEP_TIME = Dim("creep_time", 2.0e-3, 0.1)
+CREEP_MAX_STRETCH = Dim("creep_max_stretch", 0.02, 0.5)
+SPACE_CREEP = [CREEP_TIME, Dim("creep_yield", 0.0, 0.5, log=False), CREEP_MAX_STRETCH]
 # fixed with creep: linear (n = 1), and tau = tau0 f^-0.5, the contact time's own temperature
 # scaling (100 contact times at every temperature); the specimens at 30 C (f = 1) cannot fit q
 CREEP_FIXED = {"creep_exponent": -0.5, "creep_stress_exponent": 1.0}
 # ``--laws bingham``: the same with the yield at least 0.3 of the strengths, so that a bond under
 # a lasting load below it holds (with ``creep`` the fit chose a yield near 0: a Maxwell bond
 # whose strength is viscous, proportional to the pull speed; docs/validation.md)
-SPACE_BINGHAM = [SPACE_CREEP[0], Dim("creep_yield", 0.3, 0.9, log=False), SPACE_CREEP[2]]
+SPACE_BINGHAM = [CREEP_TIME, Dim("creep_yield", 0.3, 0.9, log=False), CREEP_MAX_STRETCH]
 # ``--laws hardening``: elasto-plastic bonds with linear hardening (bondCreepHardening h): a short
 # tau (100-500 contact times, against the test's 12 ms) makes the flow nearly rate-independent,
 # the yield (0.1-0.6 of the strengths) bends the curve and the hardening (0.03-3 K_N) lets it
 # rise on to the bonds' strength
 SPACE_HARDENING = [Dim("creep_time", 2.0e-3, 1.0e-2), Dim("creep_yield", 0.1, 0.6, log=False),
-                   Dim("creep_hardening", 0.03, 3.0), SPACE_CREEP[2]]
+                   Dim("creep_hardening", 0.03, 3.0), CREEP_MAX_STRETCH]
+# every law here is one range of the bonds' creep: a study searches one of them
 LAWS = {"creep": (SPACE_CREEP, CREEP_FIXED), "bingham": (SPACE_BINGHAM, CREEP_FIXED),
         "hardening": (SPACE_HARDENING, CREEP_FIXED)}
 
 
 def space_for(resolution: float, laws: tuple[str, ...] = ()) -> list[Dim]:
     base = SPACE_PAPER if math.isclose(resolution, P.PAPER_R_AGG / P.PAPER_R_SUB) else SPACE_COARSE
-    if len({"creep", "bingham", "hardening"} & set(laws)) > 1:
+    if len(set(LAWS) & set(laws)) > 1:
         raise SceneError("laws", "creep, bingham and hardening are one law (the bonds' creep) searched over "
                                  "different ranges: give one")
     return base + [d for law in laws for d in law_space(law)[0]]
@@ -196,7 +196,6 @@ def trial_values(dims: list[Dim], suggest: Callable[[Dim], float], mat: P.Materi
 
 
 # --------------------------------------------------------------------------- one trial
-CREEP_KEYS = ("creep_time", "creep_exponent", "creep_yield", "creep_stress_exponent", "creep_max_stretch", "creep_hardening")
 FAILED_SCORE = 1.0e3     # a trial whose runs or analysis failed
 SPECIMEN_SETTINGS = {
     "tensile": {"strain_max": 0.10, "dump_strains": "", "output_strain": 0.0005, "stop_fraction": 0.05},   # a broken specimen stops
@@ -244,11 +243,12 @@ def specimen_numbers(tdir: Path) -> dict[str, float | None]:
 
     out: dict[str, float | None] = {}
     if (tdir / "tensile" / "tensile.txt").is_file():
-        t = tensile_numbers(tdir / "tensile")["numbers"]
+        tn = tensile_numbers(tdir / "tensile")
+        t = tn["numbers"]
         out["tensile_max"] = t["max_stress"]
         out["tensile_strain_at_max"] = t["strain_at_max"]
         out["tensile_yield"] = t["end_of_linearity"]
-        strain_end = float(tensile_numbers(tdir / "tensile")["table"]["strain"][-1])
+        strain_end = float(tn["table"]["strain"][-1])
         out["tensile_elongation"] = t["elongation"] if t["elongation"] is not None else strain_end
     if (tdir / "compression" / "compression.txt").is_file():
         c = compression_numbers(tdir / "compression")["numbers"]
@@ -586,7 +586,7 @@ def calibrate(set_out: str, resolution: float, trials: int, out: Path, jobs: int
     fitted = [t.name for t in TARGETS] + (["bed_initial_porosity (through the envelope offset)"] if bed_points else [])
     params = {k: values[k] for k in ("scale", "sub_per_radius", "kn", "rnb", "rtb", "mu", "kt_ratio", "restitution",
                                      "rolling_factor", "twisting_factor", "shear_yield", "strength_weibull",
-                                     "strength_seed", *CREEP_KEYS) if k in values}
+                                     "strength_seed", *LAW_PARAMETERS) if k in values}
     if paper_scale:
         params.update(kn=P.PAPER_KN, rnb=P.PAPER_RNB, rtb=P.PAPER_RTB)
     params.setdefault("mu", P.PAPER_MU)
@@ -601,7 +601,7 @@ def calibrate(set_out: str, resolution: float, trials: int, out: Path, jobs: int
         "note": ("Table 1 kept (K_N, R_NB, R_TB, mu); fitted: what the paper leaves open" if paper_scale
                  else "every micro-parameter re-fitted at this resolution (Table 1 rescaled as the start)")
                 + ("; bond creep searched too (tau0, yield, max stretch; n = 1 and q = -0.5 fixed, not fitted: "
-                   "the specimens run at 30 C)" if {"creep", "bingham", "hardening"} & set(laws) else ""),
+                   "the specimens run at 30 C)" if set(LAWS) & set(laws) else ""),
         "envelope": envelope, "best_trial": best.number, "score": round(best.value, 4),
     }
     met = [t.name for t in TARGETS if abs(errors[t.name]) <= 1.0]

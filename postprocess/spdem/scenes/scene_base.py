@@ -139,6 +139,10 @@ COMMON: dict[str, Param] = {
     "effects_all": Param(False, "the 'everything on' comparison deck: gravity, box walls, dumps and thermo every 100 steps", "bool"),
 }
 
+# the parameters of the optional bond laws (creep, adhesion), in COMMON's order: the material a
+# bed carries into its loaded runs and what a fitted set records
+LAW_PARAMETERS = tuple(k for k in COMMON if k.startswith(("creep_", "adhesion")))
+
 DEFAULT_GAP = {"paper": 0.001, "reduced": 0.001}
 
 
