@@ -8,7 +8,8 @@ the tests that must catch it) is applied to a copy of plugin/ in a shadow checko
 results/mutate/ (the repository itself is never edited), built there with its own LIGGGHTS build
 copy (SPDEM_BUILD_VARIANT=mutate: the compiler cache is shared, so only the translation units
 that include the edited file recompile), and its tests run against that binary (SPDEM_LIGGGHTS).
-A mutant of templates/ is not compiled: its tests render from the shadow (SPDEM_ROOT).
+A mutant of templates/ or postprocess/ is not compiled: its tests render from the shadow (SPDEM_ROOT) and
+import its package (PYTHONPATH).
 
     make mutate                                  # every mutant; prints the survivors, exit 1 if any
     .venv/bin/python scripts/mutate.py --list    # the mutants and their tests
@@ -38,8 +39,9 @@ MUTANTS = ROOT / "tests" / "mutation" / "mutants.toml"
 OUT = ROOT / "results" / "mutate"
 # what a shadow checkout needs to build: the plugin (mutated) and the build inputs (copied)
 BUILD_INPUTS = ("scripts", "patches", "build-config")
-# mutants of these folders are not compiled: the scenes render them (templates/)
-RENDERED_ONLY = ("templates/",)
+# mutants of these folders are not compiled: the scenes render them (templates/), or the tests
+# import them (postprocess/: the shadow's package first on PYTHONPATH)
+RENDERED_ONLY = ("templates/", "postprocess/")
 
 
 @dataclass(frozen=True)
@@ -131,6 +133,7 @@ def run_tests(tests: tuple[str, ...], binary: Path | None, log: Path, root: Path
         env["SPDEM_LIGGGHTS"] = str(binary)
     if root is not None:
         env["SPDEM_ROOT"] = str(root)
+        env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(root / "postprocess"), env.get("PYTHONPATH")]))
     cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *tests]
     with open(log, "w") as fh:
         fh.write("$ " + " ".join(cmd) + "\n")

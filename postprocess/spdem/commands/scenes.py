@@ -46,12 +46,14 @@ from spdem.running.runner import (
 )
 from spdem.running.stages import run_stages
 from spdem.scenes.errors import SceneError
+from spdem.scenes.recipes import RECIPES
 from spdem.scenes.registry import SCENES, get_scene
 from spdem.scenes.render import render, render_text
 from spdem.scenes.template_library import make_smooth_templates
 from spdem.studies.calibrate import calibrate, check_set_name
 from spdem.studies.demo import demo
 from spdem.studies.effects import effects_saving
+from spdem.studies.structure import run_study
 from spdem.studies.sweep import render_stages
 from spdem.studies.templates import make_templates
 
@@ -278,6 +280,15 @@ def cmd_effects(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_structure(args: argparse.Namespace) -> int:
+    values = {"set": args.set, **_pairs(args.set_value, "set-value")}
+    run_study(Path(args.out), args.recipes, args.seeds, values, jobs=args.jobs)
+    from spdem.outputs.structure_report import write_structure_report
+
+    print(f"table: {write_structure_report(Path(args.out))}")
+    return 0
+
+
 def cmd_demo(args: argparse.Namespace) -> int:
     return demo(
         Path(args.out),
@@ -439,6 +450,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--repeats", type=int, default=2)
     p.add_argument("--np", type=int, default=1)
     p.set_defaults(func=cmd_effects)
+
+    p = sub.add_parser(
+        "structure", help="the structure study: templates by recipe and seed, tested as specimens (resumable)"
+    )
+    p.add_argument("--out", required=True, help="study folder (re-used: finished points are kept)")
+    p.add_argument("--recipes", nargs="+", default=list(RECIPES), choices=list(RECIPES))
+    p.add_argument("--seeds", nargs="+", type=int, default=[1, 2, 3], help="packed: seed 1 only (shipped)")
+    p.add_argument("--set", default="table1", help="parameter set of the specimens (default table1: nothing fitted)")
+    p.add_argument("--set-value", action="append", default=[], metavar="NAME=VALUE", help="a scene value on top")
+    p.add_argument("--jobs", type=int, default=2, help="specimen pairs at a time")
+    p.set_defaults(func=cmd_structure)
 
     p = sub.add_parser("demo", help="the reduced-scale reproduction end to end (scripts/demo.sh)")
     p.add_argument("--out", default="results/demo", help="results folder")
