@@ -93,6 +93,20 @@ def test_a_small_study_writes_a_set_and_resumes(liggghts: Path, tmp_path: Path) 
         calibrate("tiny", 5, 4, out, jobs=1, bed=False, sets_dir=sets, progress=False, laws=("creep",), force=True)
 
 
+def test_a_study_on_another_recipe_takes_its_templates(liggghts: Path, tmp_path: Path) -> None:
+    """--recipe gas: the set's templates are the gas recipe's (their header says so), the set
+    records the recipe and the command; an envelope offset with it is refused."""
+    sets = tmp_path / "sets"
+    with pytest.raises(SceneError, match="recipe"):
+        calibrate("tinyg", 5, 1, tmp_path / "s0", bed=False, sets_dir=sets, progress=False, recipe="gas", envelope=0.1)
+    calibrate("tinyg", 5, 1, tmp_path / "study", jobs=1, bed=False, sets_dir=sets, progress=False, recipe="gas")
+    ps = load_set(str(sets / "tinyg.toml"))
+    assert ps.meta["recipe"] == "gas" and "--recipe gas" in ps.meta["made_by"]
+    for key in ps.templates:
+        shape, radius = key.split("_R")[0], float(key.split("_R")[1][:-2].replace("_", ".")) * 1e-3
+        assert "structure gas: random gas" in ps.template(shape, radius).read_text().splitlines()[2]
+
+
 def test_creep_adds_its_dimensions_and_only_then() -> None:
     assert space_for(5) == SPACE_COARSE
     names = [d.name for d in space_for(5, ("creep",))]

@@ -266,6 +266,7 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
         laws=tuple(args.laws),
         force=args.force,
         envelope_of=args.envelope_of,
+        recipe=args.recipe,
     )
     print(
         f"set {s['set']}: best trial {s['best_trial']} of {s['trials']}, score {s['score']:.3g}; "
@@ -440,6 +441,13 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="JSON file: a list of trial parameter dicts to try first "
         "(names as in trials.csv, e.g. kn_factor, strength_weibull)",
+    )
+    p.add_argument(
+        "--recipe",
+        default="smooth",
+        choices=list(RECIPES),
+        help="the templates' structure (docs/structure.md); smooth: the bed stage fits its envelope offset; "
+        "another: its seed-1 templates as built, no bed stage",
     )
     add_arguments(p)
     p.set_defaults(func=cmd_calibrate)

@@ -13,6 +13,7 @@ import numpy as np
 from spdem.outputs.plots import _save, plot_specimen_curves, pyplot
 from spdem.readers.run_outputs import read_table
 from spdem.scenes.recipes import RECIPES
+from spdem.studies.calibrate import score
 from spdem.studies.structure import summarise
 from spdem.targets import TARGETS
 
@@ -49,20 +50,25 @@ def _cell(key: str, stats: tuple[float, float, int] | None, scale: float, digits
     return text
 
 
+def recipe_score(stats: dict[str, tuple[float, float, int]]) -> float:
+    """The calibration's score (sum of squared errors in tolerance units) of the seeds' means."""
+    return score({t.name: stats[t.name][0] if t.name in stats else None for t in TARGETS})[0]
+
+
 def structure_table(points: list[dict]) -> str:
     s = summarise(points)
     seeds = {r: sorted(p["seed"] for p in points if p["recipe"] == r) for r in s}
-    head = "| recipe (seeds) | " + " | ".join(h for _, h, _, _ in COLUMNS) + " |"
-    rule = "|---" * (len(COLUMNS) + 1) + "|"
+    head = "| recipe (seeds) | " + " | ".join(h for _, h, _, _ in COLUMNS) + " | score |"
+    rule = "|---" * (len(COLUMNS) + 2) + "|"
     paper = (
         "| paper | "
         + " | ".join((f"{PAPER_ROW[k] * sc:.{d}f}" if k in PAPER_ROW else "") for k, _, sc, d in COLUMNS)
-        + " |"
+        + " | 0 |"
     )
     rows = [
         f"| {r} ({', '.join(map(str, seeds[r]))}) | "
         + " | ".join(_cell(k, s[r].get(k), sc, d) for k, _, sc, d in COLUMNS)
-        + " |"
+        + f" | {recipe_score(s[r]):.3g} |"
         for r in s
     ]
     return "\n".join([head, rule, paper, *rows])
@@ -119,6 +125,7 @@ def write_structure_report(study: Path, out: Path | None = None) -> Path:
     md.write_text(
         f"Specimen values: {values}\n\n" + structure_table(points) + "\n\n"
         "Mean +- sample standard deviation over the seeds; (met)/(missed) against the project's "
-        "acceptance band around the paper's value (spdem.targets.ACCEPTANCE).\n"
+        "acceptance band around the paper's value (spdem.targets.ACCEPTANCE); score: the calibration's "
+        "(sum over the six targets of the squared error in tolerance units) of the means.\n"
     )
     return md

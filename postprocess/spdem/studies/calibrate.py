@@ -49,6 +49,7 @@ from spdem.scenes.schema import LAW_PARAMETERS
 from spdem.scenes.sets import load_set, template_key, write_set
 from spdem.scenes.template_library import make_smooth_templates
 from spdem.studies.specimens import measure_specimens
+from spdem.studies.structure import recipe_templates
 from spdem.targets import ACCEPTANCE, PAPER, TARGETS, fitted_keys
 
 
@@ -452,6 +453,7 @@ def calibrate(
     laws: tuple[str, ...] = (),
     force: bool = False,
     envelope_of: str | None = None,
+    recipe: str = "smooth",
 ) -> dict[str, Any]:
     """Both stages (module notes); returns the summary written to ``out/calibration.json``.
     ``envelope_of``: skip the bed stage, take that set's envelope offset (``envelope`` must
@@ -460,7 +462,10 @@ def calibrate(
     ``executor`` (executors.py): where each trial's two specimens run (None: here); the
     bed stage's few runs always run here. ``laws``: extra bond laws searched too (``LAWS``;
     none: the paper's model). ``force``: write over an existing ``sets_dir/NAME.toml``
-    (without it such a set is refused before anything is made: ``check_set_name``)."""
+    (without it such a set is refused before anything is made: ``check_set_name``).
+    ``recipe``: the templates' structure (spdem.scenes.recipes; docs/structure.md): ``smooth``
+    (the default, whose envelope offset the bed stage fits) or another recipe, seed 1, whose
+    templates are taken as built (no bed stage, no offset)."""
     import optuna
 
     set_path = check_set_name(fitted_set, sets_dir, force)
@@ -493,17 +498,25 @@ def calibrate(
             bed_through = [
                 f"bed_initial_porosity (through {src.name}'s envelope offset {envelope:g}: its templates, fitted to it)"
             ]
+    if recipe != "smooth" and (envelope is not None or envelope_of is not None):
+        raise SceneError("recipe", f"an envelope offset belongs to the smooth recipe, not to {recipe!r}")
     envelope_given = envelope is not None
+    if recipe != "smooth":
+        envelope = 0.0
     if envelope is None:
         if bed and not paper_scale:
             envelope, bed_points = fit_envelope(resolution, out / "bed", PAPER.bed_initial_porosity, log)
         else:
             envelope = 0.0
     tdir = sets_dir.parent / "templates" / "agglomerates" / fitted_set
-    made = make_smooth_templates(sv["scale"], sv.get("sub_per_radius"), install=False, out=tdir, envelope=envelope)
-    templates = shipped_twins(
-        {template_key(m["shape"], m["nominal_radius"]): Path(m["template"]) for m in made.values()}
-    )
+    if recipe == "smooth":
+        made = make_smooth_templates(sv["scale"], sv.get("sub_per_radius"), install=False, out=tdir, envelope=envelope)
+        templates = shipped_twins(
+            {template_key(m["shape"], m["nominal_radius"]): Path(m["template"]) for m in made.values()}
+        )
+    else:
+        built = recipe_templates(tdir, recipe, 1, sv["scale"], sv.get("sub_per_radius"))
+        templates = {k: Path(m["template"]) for k, m in built.items()}
     log(f"templates (envelope {envelope:g}): {sorted({str(p.parent) for p in templates.values()})}")
 
     # ---- stage 2: bond parameters
@@ -567,7 +580,12 @@ def calibrate(
     if done < trials:
         log(f"study {out / 'study.db'}: {done} trials done, running {trials - done} more ({jobs} at a time)")
         study.optimize(
-            objective, n_trials=trials - done, n_jobs=jobs, show_progress_bar=progress, catch=(RuntimeError, SceneError)
+            objective,
+            n_trials=trials - done,
+            n_jobs=jobs,
+            show_progress_bar=progress,
+            catch=(RuntimeError, SceneError),
+            callbacks=[lambda st, _t: write_trials(st, out)],  # the table so far, after every trial
         )
     write_trials(study, out)
     measured = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE and "numbers" in t.user_attrs]
@@ -622,7 +640,8 @@ def calibrate(
         "made_by": f"python -m spdem.scenes calibrate --fitted-set {fitted_set} --resolution {resolution:g} --trials {trials}"
         + (f" --envelope-of {envelope_of}" if envelope_of else f" --envelope {envelope:g}" if envelope_given else "")
         + "".join(f" --laws {law}" for law in laws)
-        + (f" --enqueue {enqueue_file}" if enqueue_file else ""),
+        + (f" --enqueue {enqueue_file}" if enqueue_file else "")
+        + (f" --recipe {recipe}" if recipe != "smooth" else ""),
         "note": (
             "Table 1 kept (K_N, R_NB, R_TB, mu); fitted: what the paper leaves open"
             if paper_scale
@@ -635,6 +654,7 @@ def calibrate(
             else ""
         ),
         "envelope": envelope,
+        "recipe": recipe,
         "best_trial": best.number,
         "score": round(best.value, 4),
     }
