@@ -282,7 +282,7 @@ def cmd_effects(args: argparse.Namespace) -> int:
 
 
 def cmd_structure(args: argparse.Namespace) -> int:
-    values = {"set": args.set, **_pairs(args.set_value, "set-value")}
+    values = ({"set": args.set} if args.set != "none" else {}) | _pairs(args.set_value, "set-value")
     run_study(Path(args.out), args.recipes, args.seeds, values, jobs=args.jobs)
     from spdem.outputs.structure_report import write_structure_report
 
@@ -465,7 +465,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, help="study folder (re-used: finished points are kept)")
     p.add_argument("--recipes", nargs="+", default=list(RECIPES), choices=list(RECIPES))
     p.add_argument("--seeds", nargs="+", type=int, default=[1, 2, 3], help="packed: seed 1 only (shipped)")
-    p.add_argument("--set", default="table1", help="parameter set of the specimens (default table1: nothing fitted)")
+    p.add_argument(
+        "--set",
+        default="table1",
+        help="parameter set of the specimens (default table1: nothing fitted; none: the scale's defaults)",
+    )
     p.add_argument("--set-value", action="append", default=[], metavar="NAME=VALUE", help="a scene value on top")
     p.add_argument("--jobs", type=int, default=2, help="specimen pairs at a time")
     p.set_defaults(func=cmd_structure)

@@ -31,6 +31,7 @@ from spdem.scenes.envelope import PAPER_COORDINATION, _push_apart, gap_for_coord
 from spdem.scenes.errors import SceneError
 
 PYTHON_RECIPES = ("smooth", "gas", "shell_packed")
+GAS_STARTS = 8
 RECIPES = PYTHON_RECIPES + ("packed",)
 
 
@@ -116,10 +117,17 @@ def _domain(shape: str, radius: float, r_sub: float, length: float, inset: float
 
 def gas(shape: str, radius: float, r_sub: float, n: int, length: float, seed: int) -> Built:
     dom = _domain(shape, radius, r_sub, length, r_sub)
-    rng = np.random.default_rng(seed)
-    xyz = relax(dom.sample(rng, n), 2 * r_sub, dom)
-    gap, z = gap_for_coordination(xyz, r_sub, PAPER_COORDINATION[shape])
-    return Built(xyz, gap, z, f"random gas in R - r_i relaxed to no overlap, seed {seed}")
+    # a small agglomerate (5 per radius: 63 in the 5.5 mm sphere) can jam before it relaxes:
+    # another start, derived from the seed (deterministic), up to ``GAS_STARTS`` in all
+    for start in range(GAS_STARTS):
+        rng = np.random.default_rng(seed if start == 0 else [seed, start])
+        try:
+            xyz = relax(dom.sample(rng, n), 2 * r_sub, dom)
+        except SceneError:
+            continue
+        gap, z = gap_for_coordination(xyz, r_sub, PAPER_COORDINATION[shape])
+        return Built(xyz, gap, z, f"random gas in R - r_i relaxed to no overlap, seed {seed} (start {start})")
+    raise SceneError("structure", f"{n} sub-particles did not relax in {shape} R {radius:g} m from {GAS_STARTS} starts")
 
 
 def shell_packed(

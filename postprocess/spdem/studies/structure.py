@@ -20,7 +20,7 @@ import numpy as np
 
 from spdem.scenes.material import material, sub_particles_for
 from spdem.scenes.recipes import PYTHON_RECIPES, RECIPES, build, radial_profile
-from spdem.scenes.sets import template_key
+from spdem.scenes.sets import load_set, template_key
 from spdem.scenes.spheres import measure, read_spheres, write_spheres
 from spdem.scenes.template_library import library_template
 from spdem.studies.specimens import measure_specimens
@@ -90,10 +90,22 @@ def recipe_templates(out: Path, recipe: str, seed: int, scale: str = "paper", sp
     return made
 
 
+def _scale_of(values: dict[str, Any]) -> tuple[str, float | None]:
+    """(scale, sub-particles per radius) of the specimens: the values' own, else their set's."""
+    if "scale" in values:
+        spr = values.get("sub_per_radius")
+        return str(values["scale"]), (float(spr) if spr is not None else None)
+    if values.get("set"):
+        ps = load_set(str(values["set"]))
+        spr = ps.parameters.get("sub_per_radius")
+        return str(ps.parameters.get("scale", "reduced")), (float(spr) if spr is not None else None)
+    return "reduced", None
+
+
 def run_point(out: Path, recipe: str, seed: int, values: dict[str, Any]) -> dict:
     """Templates and specimens of one recipe and seed (both re-used when finished)."""
     d = out / f"{recipe}_s{seed}"
-    temps = recipe_templates(d / "templates", recipe, seed, values.get("scale", "paper"), values.get("sub_per_radius"))
+    temps = recipe_templates(d / "templates", recipe, seed, *_scale_of(values))
     t0 = time.time()
     numbers = measure_specimens(d / "specimens", values, {k: Path(m["template"]) for k, m in temps.items()})
     point = {"recipe": recipe, "seed": seed, "values": values, "templates": temps, "numbers": numbers}
@@ -120,6 +132,12 @@ def run_study(
     bad = [r for r in recipes if r not in RECIPES]
     if bad:
         raise ValueError(f"unknown recipe(s) {bad}: known {', '.join(RECIPES)}")
+
+    # the templates first, here (pure Python: a worker thread would outlive a SIGTERM); then the
+    # specimens, whose LIGGGHTS runs the signal handler ends
+    for recipe, seed in todo:
+        log(f"[structure] templates of {recipe} seed {seed}")
+        recipe_templates(out / f"{recipe}_s{seed}" / "templates", recipe, seed, *_scale_of(values))
 
     def one(rs: tuple[str, int]) -> dict:
         p = run_point(out, rs[0], rs[1], values)
