@@ -9,6 +9,7 @@
 #   make validate  long validation runs -> results/validate/summary.md (docs/accuracy.md, docs/reproduction.md; not part of the suite)
 #   make bench     benchmarks -> docs/performance.md (not part of the suite)
 #   make mutate    the mutation check of the contact model (tests/mutation/mutants.toml; about 2 h, not in make test)
+#   make structure the structure study: agglomerate recipes x seeds as specimens -> docs/structure/ (docs/structure.md)
 #   make calibrate the fitted parameter sets sets/reduced5, reduced5_visco, reduced7, paper_fitted (hours; resumable)
 SHELL := /bin/bash
 PY    := .venv/bin/python
@@ -17,7 +18,7 @@ PLUGIN_FILES := $(wildcard plugin/*.h plugin/*.cpp)
 BUILD_INPUTS := $(PLUGIN_FILES) $(wildcard patches/*.patch) build-config/Makefile.subparticle \
                 build-config/style_contact_model.whitelist scripts/build-liggghts.sh
 
-.PHONY: all liggghts venv lint format test test-fast test-slow test-packages demo decks validate bench calibrate mutate clean
+.PHONY: all liggghts venv lint format test test-fast test-slow test-packages demo decks validate bench calibrate mutate structure clean
 
 all: liggghts venv
 
@@ -69,6 +70,13 @@ validate: liggghts venv
 
 bench: liggghts venv
 	bash scripts/bench.sh
+
+# the structure study (docs/structure.md): recipes x seeds as specimens, at 10 per radius with
+# table1 (about 35 min on 2 cores) and at 5 per radius with Table 1 rescaled; resumable
+structure: liggghts venv
+	$(PY) -m spdem.scenes structure --out results/structure/paper --report docs/structure/paper
+	$(PY) -m spdem.scenes structure --out results/structure/reduced5 --recipes smooth gas packed --set none \
+	  --set-value scale=reduced --jobs 1 --report docs/structure/reduced5
 
 # Each study resumes from results/calibrate/NAME/study.db; the set is written at the end (--force:
 # over the shipped sets/NAME.toml, which calibrate refuses to overwrite without it).

@@ -286,7 +286,7 @@ def cmd_structure(args: argparse.Namespace) -> int:
     run_study(Path(args.out), args.recipes, args.seeds, values, jobs=args.jobs)
     from spdem.outputs.structure_report import write_structure_report
 
-    print(f"table: {write_structure_report(Path(args.out))}")
+    print(f"table: {write_structure_report(Path(args.out), Path(args.report) if args.report else None)}")
     return 0
 
 
@@ -472,6 +472,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--set-value", action="append", default=[], metavar="NAME=VALUE", help="a scene value on top")
     p.add_argument("--jobs", type=int, default=2, help="specimen pairs at a time")
+    p.add_argument("--report", default=None, help="folder of the table and pictures (default: --out)")
     p.set_defaults(func=cmd_structure)
 
     p = sub.add_parser("demo", help="the reduced-scale reproduction end to end (scripts/demo.sh)")

@@ -18,7 +18,8 @@ from spdem.studies.structure import summarise
 from spdem.targets import TARGETS
 
 COLUMNS = [  # (key, heading, scale, digits)
-    ("cylinder_R5_5mm_packing", "packing (cylinder)", 1.0, 3),
+    ("cylinder_R5_5mm_packing", "packing in R (cylinder)", 1.0, 3),
+    ("cylinder_R5_5mm_support_packing", "packing in its support radius (cylinder)", 1.0, 3),
     ("cylinder_R5_5mm_coordination", "coordination (cylinder)", 1.0, 2),
     ("sphere_R7_5mm_coordination", "coordination (sphere 7.5)", 1.0, 2),
     ("cylinder_R5_5mm_gap", "bond gap (cylinder)", 1.0, 3),
