@@ -48,7 +48,7 @@ def test_each_set_has_its_column_and_its_marks() -> None:
     assert bed[3:] == [
         "0.404: met, fitted",
         "- (the bed is made of the first column's set)",
-        "- (docs/validation.md: the paper-scale bed) |",
+        "- (docs/reproduction.md, Figure 1: the paper-scale bed) |",
     ]
 
 

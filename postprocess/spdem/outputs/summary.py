@@ -132,7 +132,7 @@ def summary_markdown(s: dict[str, Any], timing_file: Path | None = None) -> str:
             f"{b['porosity']:.3f}: {ok}, {_fitted(b.get('set'), 'bed_initial_porosity')}",
         ]
         row += [
-            "- (docs/validation.md: the paper-scale bed)"
+            "- (docs/reproduction.md, Figure 1: the paper-scale bed)"
             if scale == "paper"
             else "- (the bed is made of the first column's set)"
             for scale in list(scales)[1:]
