@@ -8,9 +8,9 @@ from pathlib import Path
 
 import pytest
 
-from spdem.outputs.structure_report import write_structure_report
 from spdem.scenes.spheres import read_spheres
 from spdem.studies.structure import run_study
+from spdem.studies.structure_report import write_structure_report
 
 pytestmark = pytest.mark.slow
 

@@ -54,6 +54,7 @@ from spdem.studies.calibrate import calibrate, check_set_name
 from spdem.studies.demo import demo
 from spdem.studies.effects import effects_saving
 from spdem.studies.structure import run_study
+from spdem.studies.structure_report import write_structure_report
 from spdem.studies.sweep import render_stages
 from spdem.studies.templates import make_templates
 
@@ -284,8 +285,6 @@ def cmd_effects(args: argparse.Namespace) -> int:
 def cmd_structure(args: argparse.Namespace) -> int:
     values = ({"set": args.set} if args.set != "none" else {}) | _pairs(args.set_value, "set-value")
     run_study(Path(args.out), args.recipes, args.seeds, values, jobs=args.jobs)
-    from spdem.outputs.structure_report import write_structure_report
-
     print(f"table: {write_structure_report(Path(args.out), Path(args.report) if args.report else None)}")
     return 0
 

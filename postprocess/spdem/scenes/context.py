@@ -44,6 +44,7 @@ class SceneContext:
     rolling_factor: float
     twisting_factor: float
     shear_yield: bool
+    bond_reference: str
     strength_weibull: float
     strength_seed: int
     pair_laws: str  # the optional laws' pair_style keywords ('' when all are off)

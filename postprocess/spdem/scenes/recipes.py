@@ -29,6 +29,7 @@ import numpy as np
 
 from spdem.scenes.envelope import PAPER_COORDINATION, _push_apart, gap_for_coordination, smooth_agglomerate
 from spdem.scenes.errors import SceneError
+from spdem.scenes.spheres import contact_coordination
 
 PYTHON_RECIPES = ("smooth", "gas", "shell_packed")
 GAS_STARTS = 8
@@ -168,8 +169,6 @@ def radial_profile(
 ) -> dict[str, list[float]]:
     """Packing fraction (sub-particle volume by centre, per radial shell of the nominal radius)
     and mean coordination per shell, from the centre (sphere) or the axis (cylinder) out."""
-    from spdem.scenes.spheres import contact_coordination
-
     c = xyz.mean(0)
     p = xyz - c
     rad = np.linalg.norm(p if shape == "sphere" else p[:, 1:], axis=1)

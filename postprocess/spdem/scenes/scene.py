@@ -130,6 +130,7 @@ class Scene:
             rolling_factor=v["rolling_factor"],
             twisting_factor=v["twisting_factor"],
             shear_yield=v["shear_yield"],
+            bond_reference=v["bond_reference"],
             strength_weibull=v["strength_weibull"],
             strength_seed=v["strength_seed"],
             pair_laws=pair_laws(v),
@@ -182,6 +183,10 @@ class Scene:
             effects["bonds"] += (
                 f"; strengths scattered: R_NB, R_TB times a Weibull factor (modulus {deck_number(v['strength_weibull'])}, "
                 f"unit mean, seed {v['strength_seed']}) drawn per bond"
+            )
+        if v["bond_reference"] == "contact" and "bonds" in effects:
+            effects["bonds"] += (
+                "; rest length r_i + r_j (bondReferenceFormation off): a bond formed across a gap starts in tension"
             )
         if v["shear_yield"] and "bonds" in effects:
             effects["bonds"] += (
@@ -258,6 +263,7 @@ def hooke_bond_arguments(
     rolling_factor: float,
     twisting_factor: float,
     shear_yield: bool,
+    reference: str = "formation",
 ) -> str:
     """The arguments of ``pair_style gran model hooke/bond`` every scene gives (the optional laws'
     follow: ``pair_laws``): the temperature factor (a number or v_name), the formation window
@@ -267,7 +273,7 @@ def hooke_bond_arguments(
     words = [
         _kw("temperature_factor", factor),
         _kw("bond_gap", n(bond_gap)),
-        _kw("reference_formation", "on"),
+        _kw("reference_formation", "on" if reference == "formation" else "off"),
         _kw("bond_form_until", until),
         _kw("rolling_factor", n(rolling_factor)),
         _kw("twisting_factor", n(twisting_factor)),

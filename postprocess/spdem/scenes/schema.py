@@ -116,6 +116,14 @@ COMMON: dict[str, Param] = {
         "bonds form where distance <= (1 + bond_gap)(r_i + r_j) (default: from the template, else 0.001: touching within 0.1 % of r_i + r_j)",
         nonneg=True,
     ),
+    "bond_reference": Param(
+        "formation",
+        "a bond's rest length: formation: the distance it formed at (stress-free, bondReferenceFormation on); "
+        "contact: r_i + r_j (the model's default), so a bond formed across a gap starts in tension "
+        "K_N (d - r_i - r_j) and one beyond R_NB / K_N of its gap breaks at once",
+        "choice",
+        choices=("formation", "contact"),
+    ),
     "shear_yield": Param(
         True,
         "bonds slip back to F_T = mu F_N beyond the shear limit (eq. 5 read literally, bondShearYield) "
