@@ -5,6 +5,7 @@ centres for a seed; the radial profiles add up to the whole; the centripetal pac
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -80,3 +81,20 @@ def test_centripetal_packing_packs_the_core() -> None:
         prof = radial_profile(b.xyz, R_SUB, "sphere", b.bond_gap, radius, bins=4)
         inner[recipe] = float(np.mean(prof["packing"][:2]))
     assert inner["shell_packed"] > inner["smooth"] + 0.05, inner
+
+
+def test_the_templates_command_writes_a_recipes_templates(tmp_path: Path) -> None:
+    """`python -m spdem.scenes templates --structure gas`: the three templates in --work, their
+    header naming the recipe and the seed; the shipped library untouched."""
+    import subprocess
+    import sys
+
+    from spdem.scenes.template_library import LIBRARY
+
+    before = sorted(p.name for p in LIBRARY.glob("*.txt"))
+    cmd = [sys.executable, "-m", "spdem.scenes", "templates", "--structure", "gas", "--scale", "reduced"]
+    subprocess.run([*cmd, "--work", str(tmp_path), "--seed", "4"], check=True, capture_output=True)
+    for key in ("cylinder_R5_5mm", "sphere_R7_5mm", "sphere_R5_5mm"):
+        head = (tmp_path / f"{key}.txt").read_text().splitlines()[2]
+        assert "structure gas: random gas" in head and "seed 4" in head
+    assert sorted(p.name for p in LIBRARY.glob("*.txt")) == before

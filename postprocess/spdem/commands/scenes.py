@@ -53,7 +53,7 @@ from spdem.scenes.template_library import make_smooth_templates
 from spdem.studies.calibrate import calibrate, check_set_name
 from spdem.studies.demo import demo
 from spdem.studies.effects import effects_saving
-from spdem.studies.structure import run_study
+from spdem.studies.structure import recipe_templates, run_study
 from spdem.studies.structure_report import write_structure_report
 from spdem.studies.sweep import render_stages
 from spdem.studies.templates import make_templates
@@ -220,7 +220,11 @@ def _sweep_on(args: argparse.Namespace, ex: Any, stages: list[list[Path]]) -> in
 
 
 def cmd_templates(args: argparse.Namespace) -> int:
-    if args.structure == "smooth":
+    if args.structure not in ("smooth", "packed"):
+        made = recipe_templates(Path(args.work), args.structure, args.seed, args.scale, args.sub_per_radius)
+        for m in made.values():
+            m.pop("profile")
+    elif args.structure == "smooth":
         made = make_smooth_templates(
             args.scale,
             sub_per_radius=args.sub_per_radius,
@@ -378,11 +382,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--structure",
         default="packed",
-        choices=("packed", "smooth"),
+        choices=RECIPES,
         help="packed: the agglomerate scene's body-force packing (LIGGGHTS); smooth: a shell on R - r_i "
-        "and a random interior (spdem.scenes.envelope, Python only)",
+        "and a random interior (spdem.scenes.envelope, Python only); gas, shell_packed: the other recipes "
+        "of docs/structure.md (Python only, written to --work, not installed)",
     )
-    p.add_argument("--seed", type=int, default=1, help="smooth: random seed of the construction")
+    p.add_argument("--seed", type=int, default=1, help="smooth, gas, shell_packed: random seed of the construction")
     p.add_argument("--shell-fill", type=float, default=1.0, help="smooth: fraction of the densest shell (0, 1]")
     p.add_argument(
         "--envelope", type=float, default=0.0, help="smooth: the shell's tops at R + this many r_i (coarse resolutions)"
