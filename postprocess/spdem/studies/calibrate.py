@@ -31,6 +31,7 @@ import json
 import math
 import sys
 import tempfile
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -332,6 +333,19 @@ def _table_rows(study) -> list[dict[str, Any]]:
     return rows
 
 
+def write_trials_after_each(out: Path) -> Callable[[Any, Any], None]:
+    """An optuna callback writing the trials table after every trial, one thread at a time
+    (the trials of ``--jobs`` > 1 end in their own threads; matplotlib is not thread-safe: two
+    plots at once broke its tick labels' parser and ended a study without its set)."""
+    lock = threading.Lock()
+
+    def callback(study, _trial) -> None:
+        with lock:
+            write_trials(study, out)
+
+    return callback
+
+
 def write_trials(study, out: Path) -> Path | None:
     """trials.csv (every complete trial), trials.md (the best 15), trials.png."""
     rows = _table_rows(study)
@@ -585,7 +599,7 @@ def calibrate(
             n_jobs=jobs,
             show_progress_bar=progress,
             catch=(RuntimeError, SceneError),
-            callbacks=[lambda st, _t: write_trials(st, out)],  # the table so far, after every trial
+            callbacks=[write_trials_after_each(out)],  # the table so far, after every trial
         )
     write_trials(study, out)
     measured = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE and "numbers" in t.user_attrs]
