@@ -109,11 +109,19 @@ def place_copies(
     clearance: float,
     rotations: int = 60,
 ) -> list[np.ndarray]:
-    """World positions of one rotated template copy per centre, without overlaps."""
+    """World positions of one rotated template copy per centre, without overlaps.
+
+    A try is kept when every sub-sphere is inside the cylinder and above the floor and no
+    sub-sphere centre of a copy already placed lies within ``2 r_sub + clearance`` of one of its
+    own; only the copies whose centre is within two bounding radii of the try's can: their
+    points are searched with a k-d tree (the same test as every pair, at a fraction of the cost
+    once the bed holds tens of thousands of sub-spheres)."""
+    from scipy.spatial import cKDTree
+
     rsub = float(template_r.max())
     rbound = float(np.linalg.norm(template_xyz, axis=1).max() + rsub)
     placed: list[np.ndarray] = []
-    allpts = np.zeros((0, 3))
+    placed_centres = np.zeros((0, 3))
     lim = 2 * rsub + clearance
     t0 = time.time()
     for i, c in enumerate(centres):
@@ -124,17 +132,20 @@ def place_copies(
                 flush=True,
             )
         c = np.array(c, dtype=float)
+        tree, tree_centre = None, None
         for attempt in range(100000):
             rot = random_rotation(rng)
             pts = template_xyz @ rot.T + c
             ok = (np.hypot(pts[:, 0], pts[:, 1]) + rsub <= r_cyl - clearance).all() and (
                 pts[:, 2] - rsub >= clearance
             ).all()
-            if ok and len(allpts):
-                near = allpts[np.linalg.norm(allpts - c, axis=1) < rbound + lim]
-                if len(near):
-                    d = np.linalg.norm(pts[:, None, :] - near[None, :, :], axis=2)
-                    ok = bool(d.min() >= lim)
+            if ok and len(placed):
+                if tree is None or not np.array_equal(tree_centre, c):  # the neighbours of this centre
+                    close = np.linalg.norm(placed_centres - c, axis=1) < 2 * rbound + lim
+                    tree = cKDTree(np.vstack([placed[k] for k in np.flatnonzero(close)])) if close.any() else False
+                    tree_centre = c.copy()
+                if tree is not False:
+                    ok = bool(np.isinf(tree.query(pts, k=1, distance_upper_bound=lim)[0]).all())
             if ok:
                 break
             if attempt % rotations == rotations - 1:
@@ -144,7 +155,7 @@ def place_copies(
                 if rho > 0 and rho + rbound > r_cyl:
                     c[:2] *= max(0.0, (rho - 0.05 * rsub) / rho)
         placed.append(pts)
-        allpts = np.vstack([allpts, pts])
+        placed_centres = np.vstack([placed_centres, c])
     return placed
 
 
