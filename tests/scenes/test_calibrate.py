@@ -107,6 +107,29 @@ def test_a_study_on_another_recipe_takes_its_templates(liggghts: Path, tmp_path:
         assert "structure gas: random gas" in ps.template(shape, radius).read_text().splitlines()[2]
 
 
+def test_a_trial_stopped_by_a_signal_is_not_scored(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A trial whose runs a SIGTERM ended is left unfinished (optuna: FAIL), not recorded as a
+    failed region with the failure score, so that the resumed study does not learn from it."""
+    import optuna
+
+    import spdem.studies.calibrate as cal
+    from spdem.running import runner
+
+    def stopped(*_a, **_k):
+        runner._STOPPING.set()
+        raise RuntimeError("tensile failed: interrupted: the runner was stopped")
+
+    monkeypatch.setattr(cal, "measure_specimens", stopped)
+    out = tmp_path / "study"
+    try:
+        with pytest.raises(SceneError, match="no trial"):
+            calibrate("tinys", 5, 1, out, bed=False, sets_dir=tmp_path / "sets", progress=False)
+    finally:
+        runner._STOPPING.clear()
+    study = optuna.load_study(study_name="tinys", storage=f"sqlite:///{out / 'study.db'}")
+    assert [t.state for t in study.trials] == [optuna.trial.TrialState.FAIL]
+
+
 def test_creep_adds_its_dimensions_and_only_then() -> None:
     assert space_for(5) == SPACE_COARSE
     names = [d.name for d in space_for(5, ("creep",))]

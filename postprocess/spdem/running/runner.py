@@ -83,6 +83,12 @@ def _end_group(proc: subprocess.Popen, grace: float = 10.0) -> None:
             continue
 
 
+def stopping() -> bool:
+    """Whether a signal (or an interrupt) is ending this process's runs: a run that fails now
+    was stopped, not refused by its physics."""
+    return _STOPPING.is_set()
+
+
 def end_children() -> None:
     """End every running child started by `run_process` (its whole process group)."""
     _STOPPING.set()

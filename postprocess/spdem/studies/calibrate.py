@@ -42,7 +42,7 @@ import numpy as np
 from spdem.checkout import ROOT, SETS_DIR
 from spdem.measurements.run_numbers import bed_numbers
 from spdem.outputs.plots import pyplot
-from spdem.running.runner import run_dir
+from spdem.running.runner import run_dir, stopping
 from spdem.scenes.errors import SceneError
 from spdem.scenes.material import PAPER_KN, PAPER_MU, PAPER_R_AGG, PAPER_R_SUB, PAPER_RNB, PAPER_RTB, Material, material
 from spdem.scenes.render import render
@@ -579,6 +579,8 @@ def calibrate(
                 out / "trials" / f"{trial.number:04d}", values, templates, timeout=timeout, executor=executor
             )
         except Exception as exc:  # noqa: BLE001 - a run or its analysis failed: a bad region, scored so
+            if stopping():  # stopped by a signal: not a result; the trial stays unfinished (resumed)
+                raise
             trial.set_user_attr("values", {k: v for k, v in values.items() if k not in sv})
             trial.set_user_attr("failure", f"{type(exc).__name__}: {exc}"[:500])
             log(f"trial {trial.number} failed ({type(exc).__name__}: {str(exc)[:200]}); scored {FAILED_SCORE:g}")
