@@ -76,6 +76,29 @@ def measure_agglomerate(rundir: Path) -> dict[str, Any]:
     return out
 
 
+def template_comments(
+    shape: str,
+    scale: str,
+    radius: float,
+    length: float,
+    r_sub: float,
+    n: int,
+    bond_gap: float,
+    coordination: float,
+    structure: str,
+) -> list[str]:
+    """The three header lines of a template made in Python (read back by spheres.read_spheres:
+    shape, scale, bondGap, coordination); ``structure``: how it was built and by which command."""
+    return [
+        f"# spdem agglomerate template: {shape}, {scale} scale, radius {radius:g} m"
+        + (f", length {length:g} m" if shape == "cylinder" else "")
+        + f", r_i {r_sub:g} m",
+        f"# sub-particles {n} nominal packing fraction 0.5 bondGap {bond_gap:.6g} coordination {coordination:.6g}",
+        f"# x y z r (m), centre of mass at the origin{', axis along x' if shape == 'cylinder' else ''}; "
+        f"structure {structure}",
+    ]
+
+
 def make_smooth_templates(
     scale: str,
     sub_per_radius: float | None = None,
@@ -109,15 +132,18 @@ def make_smooth_templates(
             dst,
             xyz,
             r,
-            [
-                f"# spdem agglomerate template: {shape}, {scale} scale, radius {radius:g} m"
-                + (f", length {length:g} m" if shape == "cylinder" else "")
-                + f", r_i {mat.r_sub:g} m",
-                f"# sub-particles {len(xyz)} nominal packing fraction 0.5 bondGap {a.bond_gap:.6g} coordination {a.coordination:.6g}",
-                f"# x y z r (m), centre of mass at the origin{', axis along x' if shape == 'cylinder' else ''}; "
-                f"structure smooth: shell of {a.n_shell} with tops at R + {envelope:g} r_i (shell_fill {shell_fill:g}), random interior, seed {seed} "
-                "(python -m spdem.scenes templates --structure smooth)",
-            ],
+            template_comments(
+                shape,
+                scale,
+                radius,
+                length,
+                mat.r_sub,
+                len(xyz),
+                a.bond_gap,
+                a.coordination,
+                f"smooth: shell of {a.n_shell} with tops at R + {envelope:g} r_i (shell_fill {shell_fill:g}), "
+                f"random interior, seed {seed} (python -m spdem.scenes templates --structure smooth)",
+            ),
         )
         m = measure(xyz, r, shape, a.bond_gap, None, radius, length if shape == "cylinder" else None).as_dict()
         m.update(bond_gap=a.bond_gap, n_shell=a.n_shell, envelope=envelope, template=str(dst))

@@ -20,9 +20,10 @@ import numpy as np
 
 from spdem.scenes.material import material, sub_particles_for
 from spdem.scenes.recipes import PYTHON_RECIPES, RECIPES, build, radial_profile
-from spdem.scenes.sets import load_set, template_key
+from spdem.scenes.registry import get_scene
+from spdem.scenes.sets import template_key
 from spdem.scenes.spheres import measure, read_spheres, write_spheres
-from spdem.scenes.template_library import library_template
+from spdem.scenes.template_library import library_template, template_comments
 from spdem.studies.specimens import measure_specimens
 from spdem.targets import PAPER
 
@@ -62,15 +63,17 @@ def recipe_templates(out: Path, recipe: str, seed: int, scale: str = "paper", sp
                 path,
                 xyz,
                 np.full(len(xyz), mat.r_sub),
-                [
-                    f"# spdem agglomerate template: {shape}, {scale} scale, radius {radius:g} m"
-                    + (f", length {length:g} m" if shape == "cylinder" else "")
-                    + f", r_i {mat.r_sub:g} m",
-                    f"# sub-particles {len(xyz)} nominal packing fraction 0.5 bondGap {b.bond_gap:.6g} "
-                    f"coordination {b.coordination:.6g}",
-                    f"# x y z r (m), centre of mass at the origin{', axis along x' if shape == 'cylinder' else ''}; "
-                    f"structure {recipe}: {b.note} (python -m spdem.scenes structure)",
-                ],
+                template_comments(
+                    shape,
+                    scale,
+                    radius,
+                    length,
+                    mat.r_sub,
+                    len(xyz),
+                    b.bond_gap,
+                    b.coordination,
+                    f"{recipe}: {b.note} (python -m spdem.scenes structure)",
+                ),
             )
             seconds = round(time.time() - t0, 1)
         else:  # packed: the shipped LIGGGHTS templates (one seed)
@@ -91,15 +94,10 @@ def recipe_templates(out: Path, recipe: str, seed: int, scale: str = "paper", sp
 
 
 def _scale_of(values: dict[str, Any]) -> tuple[str, float | None]:
-    """(scale, sub-particles per radius) of the specimens: the values' own, else their set's."""
-    if "scale" in values:
-        spr = values.get("sub_per_radius")
-        return str(values["scale"]), (float(spr) if spr is not None else None)
-    if values.get("set"):
-        ps = load_set(str(values["set"]))
-        spr = ps.parameters.get("sub_per_radius")
-        return str(ps.parameters.get("scale", "reduced")), (float(spr) if spr is not None else None)
-    return "reduced", None
+    """(scale, sub-particles per radius) of the specimens, as the tensile scene resolves the
+    values (their own, else their set's, else the defaults)."""
+    v = get_scene("tensile").resolve(values)
+    return str(v["scale"]), v["sub_per_radius"]
 
 
 def run_point(out: Path, recipe: str, seed: int, values: dict[str, Any]) -> dict:
@@ -151,7 +149,6 @@ def run_study(
 
     with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
         points = list(pool.map(one, todo))
-    (out / "study.json").write_text(json.dumps({"values": values, "points": points}, indent=1) + "\n")
     return points
 
 
