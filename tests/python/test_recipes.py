@@ -98,3 +98,20 @@ def test_the_templates_command_writes_a_recipes_templates(tmp_path: Path) -> Non
         head = (tmp_path / f"{key}.txt").read_text().splitlines()[2]
         assert "structure gas: random gas" in head and "seed 4" in head
     assert sorted(p.name for p in LIBRARY.glob("*.txt")) == before
+
+
+def test_a_recipes_templates_record_follows_its_folder(tmp_path: Path) -> None:
+    """templates.json names its templates relative to its folder: a moved or cloned folder (a
+    calibrated set's templates in a fresh clone) reads its own files, not the first place's."""
+    import shutil
+
+    from spdem.studies.structure import recipe_templates
+
+    first = tmp_path / "first"
+    made = recipe_templates(first, "gas", 1, "reduced", 5.0)
+    assert all(Path(m["template"]).parent == first.resolve() for m in made.values())
+    moved = tmp_path / "moved"
+    shutil.move(first, moved)
+    again = recipe_templates(moved, "gas", 1, "reduced", 5.0)
+    assert {k: Path(m["template"]) for k, m in again.items()} == {k: moved.resolve() / f"{k}.txt" for k in made}
+    assert all(Path(m["template"]).is_file() for m in again.values())

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import statistics
 import time
 from concurrent.futures import ThreadPoolExecutor
@@ -48,7 +49,7 @@ def recipe_templates(out: Path, recipe: str, seed: int, scale: str = "paper", sp
     out.mkdir(parents=True, exist_ok=True)
     record = out / "templates.json"
     if record.is_file():
-        return json.loads(record.read_text())
+        return _located(json.loads(record.read_text()), out)
     mat = material(scale, spr)
     made: dict[str, Any] = {}
     for key, (shape, radius, length) in SHAPES.items():
@@ -83,14 +84,20 @@ def recipe_templates(out: Path, recipe: str, seed: int, scale: str = "paper", sp
         gap = float(sf.header["bond_gap"])
         m = measure(sf.xyz, sf.r, shape, gap, None, radius, length or None).as_dict()
         m.update(
-            template=str(path),
+            template=os.path.relpath(path, out),  # relative: the folder may be moved or cloned
             bond_gap=gap,
             seconds=seconds,
             profile=radial_profile(sf.xyz, float(sf.r[0]), shape, gap, radius, length),
         )
         made[key] = m
     record.write_text(json.dumps(made, indent=1) + "\n")
-    return made
+    return _located(made, out)
+
+
+def _located(made: dict, out: Path) -> dict:
+    """The record with each template's path made absolute against the record's folder (a
+    relative path is the record's own; an absolute one, as older records hold, is kept)."""
+    return {k: {**m, "template": str((out / m["template"]).resolve())} for k, m in made.items()}
 
 
 def _scale_of(values: dict[str, Any]) -> tuple[str, float | None]:
