@@ -37,6 +37,7 @@ NORMAL_MODEL(HOOKE_BOND,hooke/bond,20)
 #include <cstdio>
 #include <cstring>
 #include <mpi.h>
+#include <vector>
 #include "contact_models.h"
 #include "normal_model_base.h"
 #include "atom.h"
@@ -89,6 +90,7 @@ namespace ContactModels
       reach.stretch = reach.formed = reach.full = reach.floor = reach.seen = 0.0;
       reach.adaptive = false;
       pass.adopt = false;
+      pass.coefficients = NULL; pass.ntypes1 = 0;
       h_state  = hsetup->add_history_value("bond_state", "0");
       h_shear  = hsetup->add_history_value("bond_shear_x", "1");
                  hsetup->add_history_value("bond_shear_y", "1");
@@ -281,6 +283,7 @@ namespace ContactModels
         factor = field.fmax;   // the stiffest sub-particles set the time-step check (also fmin, see dt_limit)
       }
       damping_scale = opt.damping_follows_temperature ? sqrt(factor) : 1.0;
+      type_coefficients();
       if (opt.creep_time > 0.0) pass.creep = creep_step(factor);
       // arrays and numbers the pair loop reads, fetched once per pass
       pass.omega = atom->omega; pass.rmass = atom->rmass; pass.mass = atom->mass;
@@ -344,8 +347,9 @@ namespace ContactModels
 
     // Coefficients of one pair at the current temperature factor f (K_N, K_T, R_NB, R_TB,
     // mu times f; the dashpots times sqrt(f) with dampingFollowsTemperature).
+    // kr_a2, kw_a2: the rolling and twisting spring constants per a^2 (bond_moments).
     struct Coefficients {
-      double f, kn, kt, mu, gamman, gammat, strength_n, strength_t;
+      double f, kn, kt, mu, gamman, gammat, strength_n, strength_t, kr_a2, kw_a2;
     };
 
     // The force on i (on j: minus it): normal magnitude along en and tangential vector.
@@ -375,7 +379,7 @@ namespace ContactModels
       if (d.contact_flags) *d.contact_flags |= CONTACT_NORMAL_MODEL;
       d.has_force_update = true;
 
-      const Coefficients c = coefficients(d.i, d.j, d.itype, d.jtype, g.meff);
+      const Coefficients & c = coefficients(d.i, d.j, d.itype, d.jtype, g.meff);
       const double rmin = d.radi < d.radj ? d.radi : d.radj;
       if (touching && g.deltan > opt.max_overlap * rmin)
         blow_up(d, "overlap/min radius", g.deltan / rmin);
@@ -446,24 +450,62 @@ namespace ContactModels
       if (h_length0 >= 0 && hist[h_length0] == 0.0) hist[h_length0] = hist[h_length];
     }
 
-    HOOKE_BOND_HOT inline Coefficients coefficients(int i, int j, int itype, int jtype, double meff) const
+    // The pair's coefficients: its type pair's at the pass's factor (type_coefficients), or,
+    // with a field, at the pair's own factor; the mass-scaled dashpots times meff. The type
+    // pair's own entry when nothing is per pair (no field, absolute damping: no copy), else
+    // the pair's in pass.pair.
+    HOOKE_BOND_HOT inline const Coefficients & coefficients(int i, int j, int itype, int jtype, double meff)
+    {
+      const Coefficients & t = pass.coefficients[itype * pass.ntypes1 + jtype];
+      if (!field.on && opt.absolute_damping) return t;
+      Coefficients & c = pass.pair;
+      if (field.on) {
+        c = coefficients_at(field.at(i, j), itype, jtype, meff);
+      } else {
+        c = t;
+        c.gamman = damping_scale * (meff * t.gamman);
+        c.gammat = opt.tangential_damping ? damping_scale * (meff * t.gammat) : 0.0;
+      }
+      return c;
+    }
+
+    // Coefficients at factor f (K_N, K_T, R_NB, R_TB, mu times f; the dashpots times sqrt(f)
+    // with dampingFollowsTemperature); meff < 0: the mass-scaled dashpots left per unit mass.
+    HOOKE_BOND_HOT inline Coefficients coefficients_at(double f, int itype, int jtype, double meff) const
     {
       Coefficients c;
-      double f = factor, damping_scale = this->damping_scale;
-      if (field.on) {   // the pair's own factor (hooke_bond_field.h)
-        f = field.at(i, j);
-        damping_scale = opt.damping_follows_temperature ? sqrt(f) : 1.0;
-      }
+      const double damping_scale = field.on ? (opt.damping_follows_temperature ? sqrt(f) : 1.0) : this->damping_scale;
       c.f = f;
       c.kn = f * k_n[itype][jtype];
       c.kt = f * k_t[itype][jtype];
       c.mu = f * coeff_frict[itype][jtype];
-      c.gamman = damping_scale * (opt.absolute_damping ? gamma_n[itype][jtype] : meff * gamma_n[itype][jtype]);
-      const double gamma_t_ij = opt.absolute_damping ? gamma_t[itype][jtype] : meff * gamma_t[itype][jtype];
-      c.gammat = opt.tangential_damping ? damping_scale * gamma_t_ij : 0.0;
+      if (opt.absolute_damping) {
+        c.gamman = damping_scale * gamma_n[itype][jtype];
+        c.gammat = opt.tangential_damping ? damping_scale * gamma_t[itype][jtype] : 0.0;
+      } else if (meff < 0.0) {
+        c.gamman = gamma_n[itype][jtype];
+        c.gammat = gamma_t[itype][jtype];
+      } else {
+        c.gamman = damping_scale * (meff * gamma_n[itype][jtype]);
+        c.gammat = opt.tangential_damping ? damping_scale * (meff * gamma_t[itype][jtype]) : 0.0;
+      }
       c.strength_n = f * strength_n[itype][jtype];
       c.strength_t = f * strength_t[itype][jtype];
+      c.kr_a2 = opt.rolling_factor * c.kn;
+      c.kw_a2 = opt.twisting_factor * c.kt;
       return c;
+    }
+
+    // Once per pass: every type pair's coefficients at the pass's factor (with a field, its
+    // largest: unused by the law, which takes the pair's own).
+    void type_coefficients()
+    {
+      const int n1 = atom->ntypes + 1;
+      pass.ntypes1 = n1;
+      type_table.resize(static_cast<size_t>(n1) * n1);
+      for (int it = 1; it < n1; it++)
+        for (int jt = 1; jt < n1; jt++) type_table[it * n1 + jt] = coefficients_at(factor, it, jt, -1.0);
+      pass.coefficients = type_table.data();
     }
 
     // Bonded pair (eq. 2-5): the normal spring carries tension up to R_NB (eq. 4); the
@@ -652,8 +694,8 @@ namespace ContactModels
                              ForceData & fi, ForceData & fj) const
     {
       const double a2 = a * a;
-      const double kr = opt.rolling_factor * c.kn * a2, gr = opt.rolling_factor * c.gamman * a2;
-      const double kw = opt.twisting_factor * c.kt * a2, gw = opt.twisting_factor * c.gammat * a2;
+      const double kr = c.kr_a2 * a2, gr = opt.rolling_factor * c.gamman * a2;
+      const double kw = c.kw_a2 * a2, gw = opt.twisting_factor * c.gammat * a2;
       const double w[3] = { wi[0] - wj[0], wi[1] - wj[1], wi[2] - wj[2] };
       const double wn = w[0] * en[0] + w[1] * en[1] + w[2] * en[2];
       const double wr[3] = { w[0] - wn * en[0], w[1] - wn * en[1], w[2] - wn * en[2] };
@@ -898,8 +940,12 @@ namespace ContactModels
       double dt;
       CreepStep creep;      // tau0 f^q and exp(-dt/tau) at the factor (creep on, no field)
       bool adopt;           // this pass gives appended history values their formation's (adopt_appended)
+      const Coefficients *coefficients;   // per type pair at the pass's factor (no field)
+      Coefficients pair;    // the pair's own, where they are per pair (coefficients())
+      int ntypes1;          // ntypes + 1: the table's row length
     } pass;                 // set in beginPass for the pair loop
     double damping_scale;   // sqrt(factor) with dampingFollowsTemperature, else 1
+    std::vector<Coefficients> type_table;   // pass.coefficients' storage
     // history offsets
     int h_state, h_shear, h_roll, h_twist, h_length;
     int h_strength;         // bond strength factor, -1 without scatter and adhesion
