@@ -48,7 +48,7 @@ def main() -> None:
     base = None
     with tempfile.TemporaryDirectory() as tmp:
         for name, extra in LAWS.items():
-            per = per_atom_step(args.binary, extra, Path(tmp) / str(len(name)))
+            per = per_atom_step(args.binary.resolve(), extra, Path(tmp) / str(len(name)))
             base = base or per
             print(f"| {args.tag} | {name} | {per:.0f} | {per / base:.2f} |", flush=True)
 
