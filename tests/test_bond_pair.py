@@ -39,6 +39,31 @@ def test_pull_breaks_at_normal_strength_once(liggghts: Path, tmp_path: Path) -> 
     assert np.allclose(t["fx"][before], KN * t["gap"][before], rtol=1e-6)
 
 
+def test_a_bond_between_two_types_takes_the_pairs_coefficients(liggghts: Path, tmp_path: Path) -> None:
+    """Atom 2 of type 2, every 1-2 coefficient twice the 1-1 (and 2-2) one: the bond is the 1-2
+    spring, F = 2 K_N gap, and breaks at 2 R_NB; a 1-1 or 2-2 entry would give K_N and R_NB."""
+    t = pull(tmp_path, type2=2, cross=2.0)
+    before = (t["gap"] > 0) & (t["fx"] > 0)
+    assert before.sum() > 20
+    assert np.allclose(t["fx"][before], 2.0 * KN * t["gap"][before], rtol=1e-6)
+    assert t["fx"].max() == pytest.approx(2.0 * RNB, rel=0.02)
+    assert t["broken"][-1] == 2 and t["tension"][-1] == 2
+
+
+@pytest.mark.parametrize("formation", [True, False])
+def test_rest_length_at_formation_or_at_contact(liggghts: Path, tmp_path: Path, formation: bool) -> None:
+    """Formed 10 um apart (bondGap 0.05): with bondReferenceFormation on the rest length is the
+    distance at formation (no force until pulled further), off it is r_i + r_j (the bond starts
+    in tension, K_N times 10 um)."""
+    d0 = 2 * R + 10e-6
+    word = "on" if formation else "off"
+    t = pull(tmp_path, d0=d0, pair_extra=f"bondGap 0.05 bondReferenceFormation {word}")
+    rest = d0 - 2 * R if formation else 0.0
+    before = t["intact"] == 2
+    assert before.sum() > 20
+    assert np.allclose(t["fx"][before], KN * (t["gap"][before] - rest), rtol=1e-6, atol=1e-9)
+
+
 @pytest.mark.parametrize("factor", [0.12, 0.015])
 def test_temperature_factor_scales_breaking_force(liggghts: Path, tmp_path: Path, factor: float) -> None:
     # the breaking stretch R_NB/K_N does not depend on the factor: same pulling
