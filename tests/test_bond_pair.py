@@ -100,17 +100,19 @@ def test_shear_breaks_at_mu_fn_plus_rtb_then_slides(liggghts: Path, tmp_path: Pa
 def test_shear_yield_slips_back_to_mu_fn_and_keeps_the_bond(liggghts: Path, tmp_path: Path) -> None:
     """bondShearYield on (eq. 5 read literally): at mu F_N + R_TB the bonded pair slips back
     to F_T = mu F_N, the bond holds and loads again: a saw-tooth, no break."""
-    run_deck("pair_shear.in", tmp_path, {"pair_extra": "bondShearYield on", "steps": 240000})
+    run_deck("pair_shear.in", tmp_path, {"mu": SHEAR_MU, "pair_extra": "bondShearYield on", "steps": 240000})
     t = read_table(tmp_path / "shear.txt")
     fn, ft = -t["fn"], np.abs(t["ft"])
-    assert ft.max() == pytest.approx(MU * fn[0] + RTB, rel=0.02)
+    assert ft.max() == pytest.approx(SHEAR_MU * fn[0] + RTB, rel=0.02)
     assert t["broken"].max() == 0 and np.all(t["intact"] == 2)
     drops = np.where(ft[1:] < 0.5 * ft[:-1])[0]
     assert len(drops) >= 2, "expected repeated slips"
-    # right after a slip the spring holds mu F_N (plus what it gained in one output interval)
-    assert ft[drops[0] + 1] < MU * fn[0] + 0.1 * RTB
+    # right after a slip the spring holds mu F_N (0.5 N with mu 0.5, F_N 1 N), plus what it
+    # gained in one output interval (K_T v 100 dt = 0.006 N): a slip to 0 would leave 0.006 N
+    for k in drops:
+        assert ft[k + 1] == pytest.approx(SHEAR_MU * fn[k + 1], abs=0.02)
     # and it loads again up to the same peak
-    assert ft[drops[0] + 1 :].max() == pytest.approx(MU * fn[0] + RTB, rel=0.02)
+    assert ft[drops[0] + 1 :].max() == pytest.approx(SHEAR_MU * fn[0] + RTB, rel=0.02)
 
 
 def test_unbonded_pair_never_pulls(liggghts: Path, tmp_path: Path) -> None:
