@@ -26,6 +26,11 @@ def test_loading_unloading_cycle_follows_the_adhesive_loop(liggghts: Path, tmp_p
     # compression, before and after the bond forms: the same line F = -K_N delta, no jump
     assert np.allclose(f[touching], KN * gap[touching], rtol=1e-6, atol=1e-9)
     assert t["adhered"].max() == 2, "one new bond (counted on both atoms)"
+    # it forms once the pair has touched for adhesionAge, 2e-5 s = 200 steps of 1e-7 s (the
+    # table every 2 steps: each end within 2 steps)
+    first_touch = t["step"][touching][0]
+    onset = t["step"][t["adhered"] == 2][0]
+    assert (onset - first_touch) * 1e-7 == pytest.approx(2e-5, abs=4e-7)
     # tension after the contact: the new bond pulls, linearly, up to 0.5 R_NB, then breaks
     pulling = (gap > 0) & (f > 0)
     assert pulling.any()
