@@ -93,6 +93,21 @@ def test_creep_at_a_field_follows_the_pair_factor(liggghts: Path, tmp_path: Path
     assert field["gap"][-1] > field["gap"][40] * 1.001, "it crept"
 
 
+def test_creep_across_two_factors_takes_the_pairs(liggghts: Path, tmp_path: Path) -> None:
+    """Atom 1 at f = 1, atom 2 at 0.12: the bond creeps with tau0 f_ij^q at f_ij = 0.2143, as the
+    number f_ij does, not at the field's largest factor (1: tau half as long, here q = -0.5)."""
+    law = {
+        "Fpull": 0.75 * F12 * RNB,
+        "gn": 2.0e5,
+        "pair_extra": "bondCreepTime 1e-3 bondCreepYield 0.5 bondCreepExponent -0.5",
+    }
+    run_deck("pair_creep.in", tmp_path / "field", {**law, "F": "v_fx"}, preamble=BY_X)
+    run_deck("pair_creep.in", tmp_path / "number", {**law, "F": F12})
+    field, number = read_table(tmp_path / "field" / "creep.txt"), read_table(tmp_path / "number" / "creep.txt")
+    assert field["gap"][-1] > field["gap"][40] * 1.001, "it crept"
+    assert np.allclose(field["gap"], number["gap"], rtol=1e-9, atol=0.0)
+
+
 def test_a_field_value_at_or_below_zero_is_named(liggghts: Path, tmp_path: Path) -> None:
     with pytest.raises(RunFailed) as err:
         run_deck("pair_pull.in", tmp_path, {"F": "v_fz", "steps": 10}, preamble="variable fz atom (x<5.5e-4)*1.0")
