@@ -90,7 +90,7 @@ namespace ContactModels
       reach.stretch = reach.formed = reach.full = reach.floor = reach.seen = 0.0;
       reach.adaptive = false;
       pass.adopt = false;
-      pass.coefficients = NULL; pass.ntypes1 = 0;
+      pass.coefficients = NULL; pass.ntypes1 = 0; max_type = 0;
       h_state  = hsetup->add_history_value("bond_state", "0");
       h_shear  = hsetup->add_history_value("bond_shear_x", "1");
                  hsetup->add_history_value("bond_shear_y", "1");
@@ -191,6 +191,7 @@ namespace ContactModels
         error->cg(FLERR, caller);
 
       const int nt = registry.max_type();
+      max_type = nt;   // the coefficient matrices' size (types 1..nt), for type_coefficients
       check_matrix(lmp, k_n, nt, "kn", 0.0, true, "> 0 (N/m)");
       check_matrix(lmp, k_t, nt, "kt", 0.0, true, "> 0 (N/m)");
       check_matrix(lmp, coeff_frict, nt, "coefficientFriction", 0.0, false, ">= 0");
@@ -500,7 +501,7 @@ namespace ContactModels
     // largest: unused by the law, which takes the pair's own).
     void type_coefficients()
     {
-      const int n1 = atom->ntypes + 1;
+      const int n1 = max_type + 1;   // the properties' types, which may be fewer than the box's
       pass.ntypes1 = n1;
       type_table.resize(static_cast<size_t>(n1) * n1);
       for (int it = 1; it < n1; it++)
@@ -946,6 +947,7 @@ namespace ContactModels
     } pass;                 // set in beginPass for the pair loop
     double damping_scale;   // sqrt(factor) with dampingFollowsTemperature, else 1
     std::vector<Coefficients> type_table;   // pass.coefficients' storage
+    int max_type;           // the coefficient matrices hold types 1..max_type (connectToProperties)
     // history offsets
     int h_state, h_shear, h_roll, h_twist, h_length;
     int h_strength;         // bond strength factor, -1 without scatter and adhesion
