@@ -90,7 +90,7 @@ namespace ContactModels
       reach.stretch = reach.formed = reach.full = reach.floor = reach.seen = 0.0;
       reach.adaptive = false;
       pass.adopt = false;
-      pass.coefficients = NULL; pass.ntypes1 = 0; max_type = 0;
+      type_row = 0;
       h_state  = hsetup->add_history_value("bond_state", "0");
       h_shear  = hsetup->add_history_value("bond_shear_x", "1");
                  hsetup->add_history_value("bond_shear_y", "1");
@@ -191,7 +191,7 @@ namespace ContactModels
         error->cg(FLERR, caller);
 
       const int nt = registry.max_type();
-      max_type = nt;   // the coefficient matrices' size (types 1..nt), for type_coefficients
+      type_row = nt + 1;   // the coefficient matrices hold types 1..nt: the table's rows
       check_matrix(lmp, k_n, nt, "kn", 0.0, true, "> 0 (N/m)");
       check_matrix(lmp, k_t, nt, "kt", 0.0, true, "> 0 (N/m)");
       check_matrix(lmp, coeff_frict, nt, "coefficientFriction", 0.0, false, ">= 0");
@@ -284,7 +284,7 @@ namespace ContactModels
         factor = field.fmax;   // the stiffest sub-particles set the time-step check (also fmin, see dt_limit)
       }
       damping_scale = opt.damping_follows_temperature ? sqrt(factor) : 1.0;
-      type_coefficients();
+      if (!field.on) type_coefficients();
       if (opt.creep_time > 0.0) pass.creep = creep_step(factor);
       // arrays and numbers the pair loop reads, fetched once per pass
       pass.omega = atom->omega; pass.rmass = atom->rmass; pass.mass = atom->mass;
@@ -457,16 +457,13 @@ namespace ContactModels
     // the pair's in pass.pair.
     HOOKE_BOND_HOT inline const Coefficients & coefficients(int i, int j, int itype, int jtype, double meff)
     {
-      const Coefficients & t = pass.coefficients[itype * pass.ntypes1 + jtype];
-      if (!field.on && opt.absolute_damping) return t;
       Coefficients & c = pass.pair;
-      if (field.on) {
-        c = coefficients_at(field.at(i, j), itype, jtype, meff);
-      } else {
-        c = t;
-        c.gamman = damping_scale * (meff * t.gamman);
-        c.gammat = opt.tangential_damping ? damping_scale * (meff * t.gammat) : 0.0;
-      }
+      if (field.on) return c = coefficients_at(field.at(i, j), itype, jtype, meff);
+      const Coefficients & t = type_table[itype * type_row + jtype];
+      if (opt.absolute_damping) return t;
+      c = t;
+      c.gamman = damping_scale * (meff * t.gamman);
+      c.gammat = opt.tangential_damping ? damping_scale * (meff * t.gammat) : 0.0;
       return c;
     }
 
@@ -497,16 +494,14 @@ namespace ContactModels
       return c;
     }
 
-    // Once per pass: every type pair's coefficients at the pass's factor (with a field, its
-    // largest: unused by the law, which takes the pair's own).
+    // Once per pass: every type pair's coefficients at the pass's factor, over the properties'
+    // types (which may be fewer than the box's). With a field the law takes each pair's own.
     void type_coefficients()
     {
-      const int n1 = max_type + 1;   // the properties' types, which may be fewer than the box's
-      pass.ntypes1 = n1;
+      const int n1 = type_row;
       type_table.resize(static_cast<size_t>(n1) * n1);
       for (int it = 1; it < n1; it++)
         for (int jt = 1; jt < n1; jt++) type_table[it * n1 + jt] = coefficients_at(factor, it, jt, -1.0);
-      pass.coefficients = type_table.data();
     }
 
     // Bonded pair (eq. 2-5): the normal spring carries tension up to R_NB (eq. 4); the
@@ -941,13 +936,11 @@ namespace ContactModels
       double dt;
       CreepStep creep;      // tau0 f^q and exp(-dt/tau) at the factor (creep on, no field)
       bool adopt;           // this pass gives appended history values their formation's (adopt_appended)
-      const Coefficients *coefficients;   // per type pair at the pass's factor (no field)
       Coefficients pair;    // the pair's own, where they are per pair (coefficients())
-      int ntypes1;          // ntypes + 1: the table's row length
     } pass;                 // set in beginPass for the pair loop
     double damping_scale;   // sqrt(factor) with dampingFollowsTemperature, else 1
-    std::vector<Coefficients> type_table;   // pass.coefficients' storage
-    int max_type;           // the coefficient matrices hold types 1..max_type (connectToProperties)
+    std::vector<Coefficients> type_table;   // per type pair at the pass's factor (type_coefficients)
+    int type_row;           // its row length: the properties' types + 1 (connectToProperties)
     // history offsets
     int h_state, h_shear, h_roll, h_twist, h_length;
     int h_strength;         // bond strength factor, -1 without scatter and adhesion
