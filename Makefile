@@ -18,7 +18,7 @@ PLUGIN_FILES := $(wildcard plugin/*.h plugin/*.cpp)
 BUILD_INPUTS := $(PLUGIN_FILES) $(wildcard patches/*.patch) build-config/Makefile.subparticle \
                 build-config/style_contact_model.whitelist scripts/build-liggghts.sh
 
-.PHONY: all liggghts venv lint format test test-fast test-slow test-packages demo decks validate bench calibrate mutate structure clean
+.PHONY: all liggghts venv lint format test test-fast test-slow test-packages demo decks validate bench calibrate mutate structure coarse-worth clean
 
 all: liggghts venv
 
@@ -77,6 +77,11 @@ structure: liggghts venv
 	$(PY) -m spdem.scenes structure --out results/structure/paper --report docs/structure/paper
 	$(PY) -m spdem.scenes structure --out results/structure/reduced5 --recipes smooth gas packed --set none \
 	  --set-value scale=reduced --jobs 1 --report docs/structure/reduced5
+
+# the coarse model's worth (docs/accuracy.md): reduced5 over seeds 1-3, specimens, bed and the
+# 35 C loads with each run's CPU time (about an hour on one core); resumable
+coarse-worth: liggghts venv
+	$(PY) benchmarks/coarse_worth.py --seeds 1 2 3
 
 # Each study resumes from results/calibrate/NAME/study.db; the set is written at the end (--force:
 # over the shipped sets/NAME.toml, which calibrate refuses to overwrite without it).

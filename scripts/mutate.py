@@ -41,7 +41,7 @@ OUT = ROOT / "results" / "mutate"
 BUILD_INPUTS = ("scripts", "patches", "build-config")
 # mutants of these folders are not compiled: the scenes render them (templates/), or the tests
 # import them (postprocess/: the shadow's package first on PYTHONPATH)
-RENDERED_ONLY = ("templates/", "postprocess/")
+RENDERED_ONLY = ("templates/", "postprocess/", "benchmarks/")
 
 
 @dataclass(frozen=True)
@@ -91,7 +91,8 @@ def mutated_text(m: Mutant, root: Path = ROOT) -> str:
 
 
 def needs_build(m: Mutant) -> bool:
-    """A mutant of the plugin or a patch is compiled; one of a scene template only rendered."""
+    """A mutant of the plugin or a patch is compiled; one of a scene template or of Python (the
+    package, a benchmark script) is read from the shadow checkout, not built."""
     return not m.file.startswith(RENDERED_ONLY)
 
 

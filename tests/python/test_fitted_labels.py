@@ -163,3 +163,15 @@ def test_calibrate_takes_the_envelope_and_its_fit_from_the_set(tmp_path: Path, m
         cal.calibrate("x", 5, 1, tmp_path / "s3", sets_dir=sets, progress=False, envelope=0.1, envelope_of="reduced5")
     with pytest.raises(SceneError, match="records no envelope"):
         cal.calibrate("x", 5, 1, tmp_path / "s4", sets_dir=sets, progress=False, envelope_of="table1")
+
+
+def test_the_demos_paper_scale_column_is_predicted() -> None:
+    """Issue 28, item 5: make demo's paper-scale specimens are the paper's own model at its
+    scale, a set fitted to nothing, so that the demo keeps numbers that are predictions; the
+    shipped decks without a set name that set as the table's."""
+    from spdem.scenes.scene import README_SETS
+    from spdem.studies.demo import PAPER_SET
+
+    assert PAPER_SET == README_SETS["paper"]
+    assert load_set(PAPER_SET).meta["fitted_to"] == []
+    assert load_set(README_SETS["reduced"]).meta["fitted_to"]  # the reduced column: calibrated

@@ -406,7 +406,8 @@ def test_decks_folder_is_in_sync_with_templates(tmp_path):
 def test_each_shipped_deck_says_its_set_in_its_header():
     """Issue 25, item 3: the reduced decks are the README's model (reduced5) and say so; the
     paper-scale decks have no set, say in plain words that they are not calibrated, and give the
-    command that renders the calibrated deck (the bed's loading scenes: through bed_generation)."""
+    command that renders the table's deck, set table1, the paper's model with nothing fitted (the
+    bed's loading scenes: through bed_generation)."""
     for scale in ("reduced", "paper"):
         top = DECKS if scale == "reduced" else DECKS / "paper"
         for name in ORDER:
@@ -422,8 +423,7 @@ def test_each_shipped_deck_says_its_set_in_its_header():
                 assert "# Parameter set: none: Table 1 as the paper states it" in header, name
                 assert "not calibrated" in header and "differ from that table's" in header, name
                 first = "bed_generation" if name.startswith("bed") or name == "cohesive_zone" else name
-                want = "table1" if first == "bed_generation" else "paper_fitted"
-                assert f"python -m spdem.scenes render {first} --out DIR --set set={want}" in header, name
+                assert f"python -m spdem.scenes render {first} --out DIR --set set=table1" in header, name
 
 
 def test_outside_a_checkout_the_scenes_fail_clearly_or_use_spdem_root(tmp_path):

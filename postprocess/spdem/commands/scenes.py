@@ -492,8 +492,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--paper-set",
         default=None,
         metavar="NAME",
-        help="parameter set of the paper-scale specimens (default: paper_fitted "
-        "where shipped, else paper, else table1)",
+        help="parameter set of the paper-scale specimens (default: table1, the paper's Table 1 "
+        "with nothing fitted, so the column is predicted; paper_fitted: the open choices fitted)",
     )
     p.add_argument(
         "--creep-set",

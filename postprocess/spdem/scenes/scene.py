@@ -289,31 +289,31 @@ def scene_material(v: dict[str, Any]) -> Material:
     return material(v["scale"], v["sub_per_radius"], v["kt_ratio"], kn=v["kn"], rnb=v["rnb"], rtb=v["rtb"], mu=v["mu"])
 
 
-# the calibrated set README.md's table gives for a scale (the bed scenes at the paper's scale:
-# table1, the paper-scale bed of that table; bed_compression, bed_ramp and cohesive_zone take
-# the set of the bed they load)
-CALIBRATED_SETS = {"reduced": "reduced5", "paper": "paper_fitted"}
+# the set README.md's table and make demo give for a scale: at 5 per radius the calibrated
+# reduced5, at the paper's the paper's own Table 1 (table1, nothing fitted); bed_compression,
+# bed_ramp and cohesive_zone take the set of the bed they load
+README_SETS = {"reduced": "reduced5", "paper": "table1"}
 BED_LOADING = ("bed_compression", "bed_ramp", "cohesive_zone")
 
 
 def set_about(scene: str, v: dict[str, Any]) -> list[str]:
     """The deck header's plain words on its parameter set: which it is, what it was fitted to,
-    and without one, that the deck is not calibrated and how to render the calibrated one."""
+    and without one, that the deck is not calibrated and how to render the deck of README.md's
+    table (README_SETS)."""
     name = v.get("set")
     paper = v["scale"] == "paper"
-    bed_scene = scene in BED_LOADING or scene == "bed_generation"
     if name:
         ps = load_set(str(name))
         fitted = ", ".join(str(k) for k in ps.meta.get("fitted_to", [])) or "nothing (every number a prediction)"
         lines = [f"{ps.name} ({ps.record()['path']})", f"fitted to: {fitted}"]
         if ps.meta.get("note"):
             lines.append(f"note: {ps.meta['note']}")
-        if ps.name == CALIBRATED_SETS.get(v["scale"]) or (ps.name == "table1" and v["scale"] == "paper" and bed_scene):
+        if ps.name == README_SETS.get(v["scale"]):
             lines.append("the set of README.md's table and of make demo at this scale (their numbers come from it)")
         return lines
-    calibrated = "table1" if paper and bed_scene else CALIBRATED_SETS.get(v["scale"], "reduced5")
+    table_set = README_SETS.get(v["scale"], "reduced5")
     first = "bed_generation" if scene in BED_LOADING else scene
-    command = f"python -m spdem.scenes render {first} --out DIR --set set={calibrated}"
+    command = f"python -m spdem.scenes render {first} --out DIR --set set={table_set}"
     if first != scene:
         command += f"; then {scene} with --set bed=DIR"
     return [
@@ -326,7 +326,7 @@ def set_about(scene: str, v: dict[str, Any]) -> list[str]:
         + ", with the project's defaults for what the paper leaves open",
         "(K_T/K_N 2/7, no strength scatter, the packed templates): not calibrated and not a set of README.md's",
         "table, so its numbers differ from that table's and from make demo's. The table's deck "
-        f"(set {calibrated}): {command}",
+        f"(set {table_set}): {command}",
     ]
 
 

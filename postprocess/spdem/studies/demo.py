@@ -26,6 +26,9 @@ from spdem.studies.specimens import SPECIMEN_SETTINGS
 from spdem.studies.sweep import render_stages
 
 CREEP_SET = "reduced5_visco"  # the demo's third specimen column: the reduced set with its bonds' creep fitted
+# the paper-scale column: the paper's own model (Table 1, nothing fitted), so that its numbers are
+# predictions (paper_fitted, the open choices fitted at 10 per radius: --paper-set paper_fitted)
+PAPER_SET = "table1"
 
 
 def _log(msg: str) -> None:
@@ -51,7 +54,7 @@ def demo(
     """The reduced-scale reproduction end to end; returns 0 if every run succeeded.
 
     1. specimens and the bed, all at once (``jobs`` at a time): tensile and compression with the
-       calibrated reduced set and with the paper-scale set (Table 1 kept), the bed of 136
+       calibrated reduced set and with the paper-scale set (default table1: predicted), the bed of 136
        agglomerates with the reduced set; and the specimens with ``creep_set`` (the reduced
        resolution with its bonds' creep fitted too: default reduced5_visco where it is shipped,
        "" none), a column of its own (the bed keeps the reduced set: the paper's model);
@@ -62,7 +65,7 @@ def demo(
     out.mkdir(parents=True, exist_ok=True)
     work.mkdir(parents=True, exist_ok=True)
     if paper_set is None:
-        paper_set = next((n for n in ("paper_fitted", "paper") if _set_exists(n)), "table1")
+        paper_set = PAPER_SET
     if creep_set is None:
         creep_set = CREEP_SET if _set_exists(CREEP_SET) else ""
     for name in (reduced_set, paper_set, *([creep_set] if creep_set else [])):
