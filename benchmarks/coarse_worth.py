@@ -147,6 +147,8 @@ def table(rows: list[dict], set_name: str, temperature: float, loads: list[float
         return out
 
     lines = [
+        f"# The coarse model over seeds: set `{set_name}`",
+        "",
         f"Set `{set_name}` over seeds (templates, strengths and the bed's deposit drawn from the seed; "
         f"seed 1 = the shipped templates). `{command}` (one rank, one LIGGGHTS run at a time; CPU = the "
         "LIGGGHTS processes' user + system time).",
