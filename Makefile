@@ -10,7 +10,7 @@
 #   make bench     benchmarks -> docs/performance.md (not part of the suite)
 #   make mutate    the mutation check of the contact model (tests/mutation/mutants.toml; about 2 h, not in make test)
 #   make structure the structure study: agglomerate recipes x seeds as specimens -> docs/structure/ (docs/structure.md)
-#   make calibrate the fitted parameter sets sets/reduced5, reduced5_visco, reduced7, paper_fitted (hours; resumable)
+#   make calibrate the fitted parameter sets sets/reduced5, reduced5_visco, reduced7, paper_fitted, paper_fitted_gas (hours; resumable)
 SHELL := /bin/bash
 PY    := .venv/bin/python
 LMP   := build/bin/liggghts
@@ -90,6 +90,7 @@ calibrate: liggghts venv
 	$(PY) -m spdem.scenes calibrate --force --fitted-set reduced5_visco --resolution 5 --trials 150 --jobs 1 --envelope-of reduced5 --laws creep --enqueue sets/calibration/reduced5_visco_start.json
 	$(PY) -m spdem.scenes calibrate --force --fitted-set reduced7 --resolution 7 --trials 150 --jobs 1 --enqueue sets/calibration/reduced7_start.json
 	$(PY) -m spdem.scenes calibrate --force --fitted-set paper_fitted --resolution 10 --trials 24 --jobs 1 --enqueue sets/calibration/paper_start.json
+	$(PY) -m spdem.scenes calibrate --force --fitted-set paper_fitted_gas --resolution 10 --trials 100 --jobs 2 --recipe gas --enqueue sets/calibration/paper_gas_start.json
 
 clean:
 	rm -rf build .venv results
