@@ -21,19 +21,15 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
-import resource
 import sys
 import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from run_cost import cpu_children, mean_sd  # noqa: E402
+
 SETTLES = ("bonded", "rigid")
-
-
-def _cpu_children() -> float:
-    r = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return r.ru_utime + r.ru_stime
 
 
 def _value(text: str) -> str | float | int:
@@ -67,28 +63,17 @@ def _run(d: Path, timeout: float) -> dict:
     cost = d / "cost.json"
     if (d / "done.json").is_file() and cost.is_file():
         return json.loads(cost.read_text())
-    c0, t0 = _cpu_children(), time.time()
+    c0, t0 = cpu_children(), time.time()
     r = run_dir(d, nprocs=1, timeout=timeout, resume=False)
     info = dict(
         ok=r.ok,
-        cpu=round(_cpu_children() - c0, 2),
+        cpu=round(cpu_children() - c0, 2),
         wall=round(time.time() - t0, 2),
         loop_time=r.loop_time,
         message=r.message,
     )
     cost.write_text(json.dumps(info, indent=1) + "\n")
     return info
-
-
-def _mean_sd(xs: list[float]) -> str:
-    xs = [x for x in xs if x is not None and math.isfinite(x)]
-    if not xs:
-        return "-"
-    m = sum(xs) / len(xs)
-    if len(xs) == 1:
-        return f"{m:.4g}"
-    sd = math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1))
-    return f"{m:.4g} +- {sd:.2g}"
 
 
 def main() -> int:
@@ -197,9 +182,9 @@ def main() -> int:
             ]
         lines.append("| " + " | ".join(cells) + " |")
     if len(rows) > 1:
-        cells = ["mean +- sd", "", "", _mean_sd(ratios), "", "", _mean_sd(diffs), "", ""]
+        cells = ["mean +- sd", "", "", mean_sd(ratios, ".4g", ".2g"), "", "", mean_sd(diffs, ".4g", ".2g"), "", ""]
         for x in loads:
-            cells += ["", "", _mean_sd(fdiffs[x])]
+            cells += ["", "", mean_sd(fdiffs[x], ".4g", ".2g")]
         lines.append("| " + " | ".join(cells) + " |")
     table = "\n".join(lines) + "\n"
     print(table)

@@ -22,17 +22,13 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import resource
 import sys
 import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-
-
-def _cpu_children() -> float:
-    r = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return r.ru_utime + r.ru_stime
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from run_cost import cpu_children, mean_sd  # noqa: E402
 
 
 def _timed(record: Path, work):  # type: ignore[no-untyped-def]
@@ -40,9 +36,9 @@ def _timed(record: Path, work):  # type: ignore[no-untyped-def]
     (a finished step is read back, not run again)."""
     if record.is_file():
         return json.loads(record.read_text())
-    c0, t0 = _cpu_children(), time.time()
+    c0, t0 = cpu_children(), time.time()
     result = work()
-    out = {"result": result, "cpu": round(_cpu_children() - c0, 2), "wall": round(time.time() - t0, 2)}
+    out = {"result": result, "cpu": round(cpu_children() - c0, 2), "wall": round(time.time() - t0, 2)}
     record.write_text(json.dumps(out, indent=1) + "\n")
     return out
 
@@ -56,9 +52,22 @@ def _run(d: Path) -> None:
         raise RuntimeError(f"{d} failed: {r.message}")
 
 
+def _run_all(dirs: list[Path]) -> None:
+    for d in dirs:
+        _run(d)
+
+
+def _settled(bed: Path) -> dict:
+    """Run the bed (unless done) and return its numbers."""
+    from spdem.measurements.run_numbers import bed_numbers
+
+    _run(bed)
+    return bed_numbers(bed)["numbers"]
+
+
 def measure_seed(out: Path, set_name: str, seed: int, temperature: float, loads: list[float]) -> dict:
     """Specimens, bed and loaded beds of one seed, each with its CPU seconds."""
-    from spdem.measurements.run_numbers import bed_case, bed_numbers
+    from spdem.measurements.run_numbers import bed_case
     from spdem.scenes.render import render
     from spdem.scenes.sets import load_set, template_key
     from spdem.scenes.template_library import TEMPLATE_SPECS, make_smooth_templates
@@ -81,11 +90,11 @@ def measure_seed(out: Path, set_name: str, seed: int, temperature: float, loads:
     bed = d / "bed_generation"
     if not (bed / "done.json").is_file():
         render("bed_generation", {**values, "seed": seed, "template": str(templates["sphere_R5_5mm"])}, bed)
-    bed_cost = _timed(d / "bed_cost.json", lambda: (_run(bed), bed_numbers(bed)["numbers"])[1])
+    bed_cost = _timed(d / "bed_cost.json", lambda: _settled(bed))
     stages = render_stages(
         "bed_compression", {"bed": str(bed)}, {"temperature": [temperature], "load": loads}, d / "loads"
     )
-    ramp_cost = _timed(d / "ramp_cost.json", lambda: [_run(r) for r in stages[0]] and None)
+    ramp_cost = _timed(d / "ramp_cost.json", lambda: _run_all(stages[0]))
     finals = {}
     for ld in stages[1]:
         c = _timed(ld / "cost.json", lambda ld=ld: _run(ld))
@@ -100,17 +109,6 @@ def measure_seed(out: Path, set_name: str, seed: int, temperature: float, loads:
         ramp_cpu=ramp_cost["cpu"],
         loads=finals,
     )
-
-
-def _mean_sd(xs: list[float | None], fmt: str) -> str:
-    v = [x for x in xs if x is not None and math.isfinite(x)]
-    if not v:
-        return "-"
-    m = sum(v) / len(v)
-    if len(v) == 1:
-        return format(m, fmt)
-    sd = math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1))
-    return f"{format(m, fmt)} +- {format(sd, fmt)}"
 
 
 def table(rows: list[dict], set_name: str, temperature: float, loads: list[float], command: str) -> str:
@@ -159,7 +157,7 @@ def table(rows: list[dict], set_name: str, temperature: float, loads: list[float
     for r in rows:
         lines.append(f"| {r['seed']} | " + " | ".join(cells(lambda get, f, r=r: _one(get(r), f))) + " |")
     if len(rows) > 1:
-        lines.append("| mean +- sd | " + " | ".join(cells(lambda get, f: _mean_sd([get(r) for r in rows], f))) + " |")
+        lines.append("| mean +- sd | " + " | ".join(cells(lambda get, f: mean_sd([get(r) for r in rows], f))) + " |")
     unsteady = [f"seed {r['seed']} {x} kPa" for r in rows for x, v in r["loads"].items() if not v["steady"]]
     lines += ["", f"Not steady at the end: {', '.join(unsteady) if unsteady else 'none'}."]
     return "\n".join(lines) + "\n"
