@@ -16,6 +16,7 @@ from spdem.scenes import render
 from spdem.scenes.errors import SceneError
 from tests.lmp import read_table
 from tests.scenes.beds import LOADED_39C, SMALL_BED
+from tests.scenes.kill import kill_at_loop
 
 # The small bed (10 agglomerates in a cylinder 2.5 agglomerate diameters wide) settled both ways
 # from the same placement: its porosity is set by where a few agglomerates come to rest, one
@@ -23,6 +24,9 @@ from tests.scenes.beds import LOADED_39C, SMALL_BED
 # porosity by about 0.03). The tolerance is a third of that: the rigid bodies may rest in another
 # pose than the deformable ones, but not a layer higher or lower.
 POROSITY_TOL = 0.01
+# a resumed run: fix rigid takes each body's motion back from its sub-particles' velocities in the
+# restart file, and the neighbour lists are built at other steps: the paths part at round-off
+RESUME_POROSITY_TOL = 0.005
 
 
 def _words(out: str, key: str) -> dict[str, float]:
@@ -83,3 +87,46 @@ def test_a_load_runs_from_the_rigid_settled_bed(rigid_bed, tmp_path):
     t = read_table(tmp_path / "bed_compression.txt")
     assert t["height"][-1] < t["height"][0] - 1e-3, "the loaded plate moved down"
     assert t["porosity"][-1] < t["porosity"][0]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    ("loop", "phase"),
+    [("rigid_drag_loop", 1), ("settle_loop", 3)],
+    ids=["killed-while-rigid", "killed-once-bonded"],
+)
+def test_a_killed_rigid_settling_resumes_in_its_phase(rigid_bed, tmp_path, loop, phase):
+    """Killed (SIGKILL) in phase 1, as rigid bodies under the settling drag, or in phase 2, the
+    bonded bed's final rest check: the resumed run goes on from that phase's own restart file
+    (phase 1: rigid bodies read back from restart.a/b; phase 2: the bonded bed, phase 1 not run
+    again) and ends with the bed of the run made at one go (the same bonds, the porosity within
+    RESUME_POROSITY_TOL)."""
+    render("bed_generation", {**SMALL_BED, "settle": "rigid"}, tmp_path)
+    kill_at_loop(tmp_path / "in.bed_generation", loop)
+    first = run_dir(tmp_path, nprocs=1, timeout=1800)
+    assert first.rc == -9, first.message  # killed, deterministically
+    assert f"rigid_phase equal {phase}" in (tmp_path / "rigid_phase.in").read_text()
+    killed = read_table(tmp_path / "bed.txt")
+    second = run_dir(tmp_path, nprocs=1, timeout=1800)
+    assert second.ok and second.resumed, second.message
+    out, ref = (tmp_path / "run.out").read_text(), (rigid_bed / "run.out").read_text()
+    if phase == 3:
+        assert "RIGID_BODIES" not in out and "BONDED_IN_PLACE" not in out, "phase 1 was run again"
+    else:
+        assert "RIGID_SETTLED at rest" in out
+        assert _words(out, "BONDED_IN_PLACE")["bonds"] == _words(ref, "BONDED_IN_PLACE")["bonds"]
+    assert re.search(r"^SETTLED at rest", out, re.M)
+    t = read_table(tmp_path / "bed.txt")  # raw rows: the killed run's, then the resumed run's
+    n = len(killed["step"])
+    # the resumed rows go on from the newer restart file, written at most restart_time before the
+    # kill, itself at most one check after the killed run's last row; the resumed run's first row
+    # is at most one check after its restart file (a rerun from the placement would start again
+    # near time 0)
+    t_kill, t_again, dt_row = killed["time"][-1], t["time"][n], SMALL_BED["check_time"]
+    assert t_kill - SMALL_BED["restart_time"] < t_again <= t_kill + 2 * dt_row, (
+        t_kill,
+        t_again,
+    )
+    b, rb = _words(out, "BED"), _words(ref, "BED")
+    assert b["intact"] == rb["intact"] and b["broken"] == rb["broken"] == 0
+    assert b["porosity"] == pytest.approx(rb["porosity"], abs=RESUME_POROSITY_TOL), (b, rb)

@@ -11,7 +11,7 @@ import pytest
 from spdem.measurements.run_numbers import whole_fraction
 from spdem.scenes.errors import SceneError
 from spdem.scenes.sets import load_set
-from spdem.studies.calibrate import SPACE_COARSE, bed_comment, calibrate, score, shipped_twins, space_for
+from spdem.studies.calibrate import SPACE_COARSE, bed_comment, calibrate, score, shipped_twins, space_for, study_count
 from spdem.targets import TARGETS, Target
 
 
@@ -33,6 +33,13 @@ def test_the_set_header_says_whether_the_bed_met_its_porosity() -> None:
     assert "missed by 5e-05" in bed_comment(-0.0832, beds, 0.41)[0]  # 0.43005: outside 0.41 +- 0.02
     assert "(met;" in bed_comment(0.0, [(0.0, 0.425)], 0.41)[0]
     assert bed_comment(0.0, [], 0.41) == []  # no bed stage (the paper's scale)
+
+
+def test_the_set_header_counts_the_trials_measured_apart_from_the_others() -> None:
+    """The paper_fitted_gas study held 104 trials, 4 of them interrupted by signals: its header
+    said '104 trials' for the 100 measured."""
+    assert study_count([1] * 104, [1] * 100) == "100 trials measured, 4 not (interrupted or failed)"
+    assert study_count([1] * 2, [1] * 2) == "2 trials measured"
 
 
 def test_a_shattered_sphere_is_not_whole(tmp_path: Path) -> None:
@@ -81,6 +88,7 @@ def test_a_small_study_writes_a_set_and_resumes(liggghts: Path, tmp_path: Path) 
     # the set is there now: the same call is refused; with force it does nothing more and
     # writes the same set (the study read again); one more trial resumes the study
     written = (sets / "tiny.toml").read_text()
+    assert "(2 trials measured)" in written
     with pytest.raises(SceneError, match="tiny.toml exists"):
         calibrate("tiny", 5, 2, out, jobs=1, bed=False, sets_dir=sets, progress=False)
     again = calibrate("tiny", 5, 2, out, jobs=1, bed=False, sets_dir=sets, progress=False, force=True)

@@ -31,8 +31,8 @@ def test_each_set_has_its_column_and_its_marks() -> None:
         "paper scale (set paper) |",
     ]
     row = next(line for line in md.splitlines() if line.startswith("| maximum tensile stress")).split(" | ")
-    assert row[3] == "3.6e+05 Pa: missed, predicted"  # -27 % against 4.9e5 +- 10 %
-    assert row[4] == "5e+05 Pa: met, fitted"
+    assert row[3] == "3.60e+05 Pa: missed, predicted"  # -27 % against 4.9e5 +- 10 %
+    assert row[4] == "5.00e+05 Pa: met, fitted"
     assert row[5] == "- |"
     s["bed"] = {
         "porosity": 0.404,

@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 
@@ -13,6 +12,7 @@ from spdem.running.runner import restart_file, run_dir, run_many, summary
 from spdem.scenes import render
 from spdem.studies.sweep import render_sweep
 from tests.scenes.beds import TINY_BED
+from tests.scenes.kill import kill_at_loop
 
 # a tiny agglomerate (14 sub-particles) packs in a second or two
 TINY = {"radius": 3.3e-3, "max_time": 0.02, "relax_time": 0.0005}
@@ -55,26 +55,6 @@ def test_a_failed_run_is_reported_and_the_others_finish(liggghts, tmp_path):
     assert "1 failed" in summary(res)
 
 
-# run by the deck through LIGGGHTS' shell command: kill -9 the liggghts process that runs it
-KILL_SCRIPT = """p=$PPID
-while [ "$p" -gt 1 ]; do
-  if [ "$(cat /proc/$p/comm)" = liggghts ]; then kill -9 "$p"; exit 0; fi
-  p=$(awk '{print $4}' /proc/$p/stat)
-done
-exit 1
-"""
-
-
-def kill_at_first_loop(deck: Path) -> None:
-    """Make the deck kill itself (SIGKILL, as a node failure) when it first reaches its first
-    check loop, on the first run only: the fall before it has written both restart files."""
-    lines = deck.read_text().splitlines()
-    i = next(k for k, ln in enumerate(lines) if ln.startswith("label") and ln.split()[1].endswith("_loop"))
-    lines.insert(i + 1, 'if "${resume} == 0" then "shell sh kill_liggghts.sh"')
-    deck.write_text("\n".join(lines) + "\n")
-    (deck.parent / "kill_liggghts.sh").write_text(KILL_SCRIPT)
-
-
 BED6 = {**TINY_BED, "max_time": 0.3, "restart_time": 0.002}
 # the resumed run starts from the last restart file, at a step where the uninterrupted run had
 # its neighbour lists built at other steps: the paths part at round-off and the bed settles a
@@ -88,7 +68,7 @@ def test_killed_sweep_point_resumes_to_the_same_state(liggghts, tmp_path):
     ref = render("bed_generation", BED6, tmp_path / "ref").parent
     assert run_dir(ref).ok
     point = render_sweep("bed_generation", BED6, {"seed": [1]}, tmp_path / "sweep")
-    kill_at_first_loop(point[0] / "in.bed_generation")
+    kill_at_loop(point[0] / "in.bed_generation")
     first = run_many(point, progress=False)[0]
     assert first.rc == -9 and not first.ok, first.message  # killed, deterministically
     assert restart_file(point[0]) is not None and (point[0] / "failed.json").is_file()

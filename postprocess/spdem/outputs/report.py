@@ -22,6 +22,7 @@ import jinja2
 
 from spdem.measurements.porosity import PorosityCase, PorosityRow, porosity_vs_load
 from spdem.measurements.results import CompressionResult, TensileResult, comparison_rows
+from spdem.outputs.formats import format_value
 from spdem.outputs.plots import (
     plot_broken_bonds,
     plot_final_porosity_vs_load,
@@ -34,17 +35,6 @@ __all__ = ["build_report", "format_value"]
 
 StrPath = str | PathLike[str]
 _TEMPLATE_DIR = Path(__file__).with_name("templates")
-
-
-def format_value(value: float | None, unit: str) -> str:
-    """A number for the table: Pa as ``1.40e+05 Pa``, percent as ``3.00 %``, else 4 digits."""
-    if value is None:
-        return "n/a"
-    if unit == "Pa":
-        return f"{value:.3g} Pa" if abs(value) < 1e3 else f"{value:.2e} Pa"
-    if unit == "%":
-        return f"{value:.2f} %"
-    return f"{value:.4g}"
 
 
 def _ratio(value: float | None) -> str:

@@ -10,6 +10,7 @@ import math
 from pathlib import Path
 from typing import Any
 
+from spdem.outputs.formats import format_value
 from spdem.targets import ACCEPTANCE, BED_COMPRESSION_KEYS, FITTED_KEYS, PAPER, Target, fitted_keys
 
 SCALE_LABELS = {"reduced": "reduced scale", "reduced_creep": "reduced scale, bonds creep", "paper": "paper scale"}
@@ -19,7 +20,7 @@ def _fmt(x: Any, unit: str = "", digits: int = 3) -> str:
     if x is None or (isinstance(x, float) and not math.isfinite(x)):
         return "-"
     if unit == "Pa":
-        return f"{x:.3g} Pa"
+        return format_value(x, "Pa")
     if unit == "%":
         return f"{100 * x:.2f} %"
     return f"{x:.{digits}g}{(' ' + unit) if unit else ''}"
@@ -87,7 +88,7 @@ def _value(name: str, x: float | None) -> str:
         return f"{100 * x:.2f} %"
     if "whole" in name:
         return f"{100 * x:.0f} %"
-    return f"{x:.3g} Pa"
+    return format_value(x, "Pa")
 
 
 def _tolerance(t: dict) -> str:

@@ -266,7 +266,7 @@ class BedGeneration(Scene):
             final_checks=max(2, int(math.ceil(v["final_time"] / v["check_time"]))),
             max_time=v["max_time"],
             final_time=v["final_time"],
-            restart_every=steps_for(v["restart_time"], dt) if v["restart_time"] > 0 and not rigid else 0,
+            restart_every=steps_for(v["restart_time"], dt) if v["restart_time"] > 0 else 0,
             cells=surface_cells(rc, cell),
             cell=cell,
             box=box,
@@ -329,10 +329,14 @@ class BedGeneration(Scene):
                 ),
                 (
                     "restart",
-                    f"restart.a/b every {ctx.restart_every} steps (resume)"
+                    f"restart.a/b every {ctx.restart_every} steps (resume"
+                    + (
+                        "; in the phase it was in, rigid_phase.in: phase 1's files kept as rigid.restart.a/b)"
+                        if rigid
+                        else ")"
+                    )
                     if ctx.restart_every
-                    else "none"
-                    + (" (settle=rigid does not resume: a rerun starts from the placement)" if rigid else ""),
+                    else "none",
                 ),
             ]
         )

@@ -370,6 +370,13 @@ def write_trials(study, out: Path) -> Path | None:
     return out / "trials.csv"
 
 
+def study_count(trials: list, measured: list) -> str:
+    """How many trials a study holds: those measured, and those that were not (interrupted by a
+    signal, or failed and scored FAILED_SCORE), e.g. '100 trials measured, 4 not'."""
+    rest = len(trials) - len(measured)
+    return f"{len(measured)} trials measured" + (f", {rest} not (interrupted or failed)" if rest else "")
+
+
 def _fmt(x: Any) -> str:
     if x is None:
         return "-"
@@ -696,7 +703,7 @@ def calibrate(
             if envelope_given
             else []
         ),
-        f"Study: {out} ({len(study.trials)} trials). Regenerate: make calibrate.",
+        f"Study: {out} ({study_count(study.trials, measured)}). Regenerate: make calibrate.",
     ]
     # template paths relative to the repository when they are in it (the shipped sets), else absolute
     path = write_set(
