@@ -108,8 +108,8 @@ class BedGeneration(Scene):
             "bonded",
             "bonded: the bonded sub-particles settle (deformable agglomerates); rigid: each agglomerate "
             "settles as a rigid body (fix rigid molecule, no bonds, its inner pairs left out), then, at "
-            "rest, its sub-particles are bonded in place and the bed relaxes for the final rest check "
-            "(assumes no deformation while settling; placement=deposit only)",
+            "rest, its sub-particles are bonded in place and the bonded bed settles on (rigid_relax); "
+            "resumes in either phase (assumes no deformation while settling; placement=deposit only)",
             "choice",
             ("bonded", "rigid"),
         ),
