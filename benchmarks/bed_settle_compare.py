@@ -9,9 +9,12 @@ measured in the same call on the same machine), its wall time, the initial poros
 line, bed_state.txt) and whether it ended at rest. With ``--load`` (kPa, repeatable) each bed
 is then loaded at ``--temperature`` (default 35 C) by bed_compression and its final porosity
 reported. Finished run directories (done.json) are kept and not run again: a call with more
-seeds adds to the table (their CPU times are those measured when they ran).
+seeds adds to the table (their CPU times are those measured when they ran). An interrupted run
+(Ctrl-C, SIGTERM, ``--timeout``) resumes from its restart files on the next call, its CPU time
+summed over the calls (cost.json). The paper's bed: ``--set set=table1 --set restart_time=0.005
+--np 2`` (hours: over several calls).
 
-Usage: benchmarks/bed_settle_compare.py [--seeds 1 2 3] [--load 1.4] [--temperature 35]
+Usage: benchmarks/bed_settle_compare.py [--seeds 1 2 3] [--load 1.4] [--temperature 35] [--np 1]
        [--out results/bed_settle_compare] [--md benchmarks/results/bed_settle_compare.md]
        [--set key=value ...]   (extra bed_generation values for both, e.g. for a quick check)
        [--rigid-set key=value ...]   (for the rigid runs only, e.g. rigid_relax=brief)
@@ -56,23 +59,32 @@ def _at_rest(run_out: str) -> bool:
     return bool(lines) and lines[-1].startswith("SETTLED at rest")
 
 
-def _run(d: Path, timeout: float) -> dict:
-    """Run one directory (unless done) and record its CPU and wall time in cost.json."""
-    from spdem.running.runner import run_dir
+def _run(d: Path, timeout: float, nprocs: int = 1) -> dict:
+    """Run one directory (unless done), resuming it from its restart files when an earlier call
+    was interrupted, and record in cost.json its CPU and wall time summed over the calls that ran
+    it (``calls``; an interrupted call's time is recorded too, so a paper-scale bed run over
+    several sessions is costed whole)."""
+    from spdem.running.runner import RunResult, run_dir
 
     cost = d / "cost.json"
-    if (d / "done.json").is_file() and cost.is_file():
-        return json.loads(cost.read_text())
+    prev = json.loads(cost.read_text()) if cost.is_file() else {}
+    if (d / "done.json").is_file() and prev:
+        return prev
     c0, t0 = cpu_children(), time.time()
-    r = run_dir(d, nprocs=1, timeout=timeout, resume=False)
-    info = dict(
-        ok=r.ok,
-        cpu=round(cpu_children() - c0, 2),
-        wall=round(time.time() - t0, 2),
-        loop_time=r.loop_time,
-        message=r.message,
-    )
-    cost.write_text(json.dumps(info, indent=1) + "\n")
+    r = RunResult(d, -15, 0.0, message="interrupted: this call was stopped")
+    try:
+        r = run_dir(d, nprocs=nprocs, timeout=timeout)
+    finally:
+        info = dict(
+            ok=r.ok,
+            cpu=round(prev.get("cpu", 0.0) + cpu_children() - c0, 2),
+            wall=round(prev.get("wall", 0.0) + time.time() - t0, 2),
+            loop_time=prev.get("loop_time", 0.0) + r.loop_time,
+            message=r.message,
+            calls=prev.get("calls", 1 if prev else 0) + 1,
+            nprocs=nprocs,
+        )
+        cost.write_text(json.dumps(info, indent=1) + "\n")
     return info
 
 
@@ -91,7 +103,8 @@ def main() -> int:
         metavar="KEY=VALUE",
         help="extra values for the rigid runs only (e.g. rigid_relax=brief)",
     )
-    ap.add_argument("--timeout", type=float, default=3600.0)
+    ap.add_argument("--timeout", type=float, default=3600.0, help="s per call of one run (it resumes on the next call)")
+    ap.add_argument("--np", type=int, default=1, help="MPI ranks per run")
     args = ap.parse_args()
 
     sys.path.insert(0, str(ROOT / "postprocess"))
@@ -105,13 +118,13 @@ def main() -> int:
         row: dict = {"seed": seed}
         for settle in SETTLES:
             d = args.out / f"seed{seed}" / settle
-            if not (d / "done.json").is_file():
+            if not (d / "manifest.json").is_file():  # rendered once: an interrupted run resumes
                 render(
                     "bed_generation",
                     {**extra, **(extra_rigid if settle == "rigid" else {}), "seed": seed, "settle": settle},
                     d,
                 )
-            info = _run(d, args.timeout)
+            info = _run(d, args.timeout, args.np)
             text = (d / "run.out").read_text(errors="replace") if (d / "run.out").is_file() else ""
             bed = _bed_line(text)
             row[settle] = dict(
@@ -126,9 +139,9 @@ def main() -> int:
             print(f"seed {seed} {settle}: {row[settle]}", flush=True)
             for load in args.load:
                 ld = args.out / f"seed{seed}" / f"{settle}_T{args.temperature:g}_P{load:g}"
-                if not (ld / "done.json").is_file():
+                if not (ld / "manifest.json").is_file():
                     render("bed_compression", {"bed": str(d), "temperature": args.temperature, "load": load}, ld)
-                linfo = _run(ld, args.timeout)
+                linfo = _run(ld, args.timeout, args.np)
                 c = bed_case(ld)
                 row[settle][f"final_{load:g}"] = c["final"] if c else None
                 row[settle][f"steady_{load:g}"] = bool(c and c["steady"])
@@ -147,7 +160,8 @@ def main() -> int:
         k = f"{args.temperature:g} C {x} kPa final"
         head += f" {k}: bonded | {k}: rigid | {k}: rigid - bonded |"
     lines = [
-        f"`{' '.join(['benchmarks/bed_settle_compare.py', *sys.argv[1:]])}` (one rank, one run at a time; "
+        f"`{' '.join(['benchmarks/bed_settle_compare.py', *sys.argv[1:]])}` "
+        f"({'one rank' if args.np == 1 else f'{args.np} ranks'} per run, one run at a time; "
         "CPU = the LIGGGHTS process's user + system time)",
         "",
         head,
