@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 from spdem.scenes.context import SceneContext
 from spdem.scenes.errors import SceneError
-from spdem.scenes.material import check_packing_fraction, sub_particles_for
+from spdem.scenes.material import check_packing_fraction, shape_volume, sub_particles_for
 from spdem.scenes.scene import Scene, bond_gap_for, deck_number, steps_for
 from spdem.scenes.schema import Param
 from spdem.targets import PAPER
@@ -86,8 +86,7 @@ class Agglomerate(Scene):
         shape, R, L = v["shape"], v["radius"], v["length"]
         if R < 2 * mat.r_sub:
             raise SceneError("radius", f"{R:g} m is smaller than two sub-particle radii ({2 * mat.r_sub:g} m)")
-        vol = 4.0 / 3.0 * math.pi * R**3 if shape == "sphere" else math.pi * R**2 * L
-        n = sub_particles_for(vol, mat.r_sub, v["packing_fraction"])
+        n = sub_particles_for(shape_volume(shape, R, L), mat.r_sub, v["packing_fraction"])
         ratio = v["packing_fraction"] / v["insert_fraction"]
         rins = R * ratio ** (1.0 / 3.0) if shape == "sphere" else R * math.sqrt(ratio)
         m = 3 * mat.r_sub

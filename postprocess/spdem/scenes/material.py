@@ -273,6 +273,11 @@ def choose_timestep(
     return dt_factor * dt_scale(mat, factor)
 
 
+def shape_volume(shape: str, radius: float, length: float = 0.0) -> float:
+    """Volume of the agglomerate's envelope: a sphere of ``radius``, or a cylinder of ``radius`` and ``length``."""
+    return 4.0 / 3.0 * math.pi * radius**3 if shape == "sphere" else math.pi * radius**2 * length
+
+
 def sub_particles_for(volume: float, r_sub: float, packing_fraction: float) -> int:
     """Number of sub-particles of radius r_sub filling ``volume`` at ``packing_fraction``."""
     check_packing_fraction(packing_fraction)

@@ -8,7 +8,6 @@ LIGGGHTS runs: spdem.studies.templates.
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 from typing import Any
 
@@ -18,7 +17,7 @@ from spdem.checkout import TEMPLATE_DIR
 from spdem.readers.dump import read_dump
 from spdem.scenes.envelope import smooth_agglomerate
 from spdem.scenes.errors import SceneError
-from spdem.scenes.material import material, sub_particles_for
+from spdem.scenes.material import material, shape_volume, sub_particles_for
 from spdem.scenes.spheres import measure, read_spheres, write_spheres
 from spdem.targets import PAPER
 
@@ -76,27 +75,30 @@ def measure_agglomerate(rundir: Path) -> dict[str, Any]:
     return out
 
 
-def template_comments(
+def write_template(
+    path: Path,
+    xyz: np.ndarray,
+    r_sub: float,
     shape: str,
     scale: str,
     radius: float,
     length: float,
-    r_sub: float,
-    n: int,
     bond_gap: float,
     coordination: float,
     structure: str,
-) -> list[str]:
-    """The three header lines of a template made in Python (read back by spheres.read_spheres:
-    shape, scale, bondGap, coordination); ``structure``: how it was built and by which command."""
-    return [
+) -> None:
+    """Write a template made in Python: its sub-particles (all of radius ``r_sub``) under the three
+    header lines spheres.read_spheres reads back (shape, scale, bondGap, coordination);
+    ``structure``: how it was built and by which command."""
+    comments = [
         f"# spdem agglomerate template: {shape}, {scale} scale, radius {radius:g} m"
         + (f", length {length:g} m" if shape == "cylinder" else "")
         + f", r_i {r_sub:g} m",
-        f"# sub-particles {n} nominal packing fraction 0.5 bondGap {bond_gap:.6g} coordination {coordination:.6g}",
+        f"# sub-particles {len(xyz)} nominal packing fraction 0.5 bondGap {bond_gap:.6g} coordination {coordination:.6g}",
         f"# x y z r (m), centre of mass at the origin{', axis along x' if shape == 'cylinder' else ''}; "
         f"structure {structure}",
     ]
+    write_spheres(path, xyz, np.full(len(xyz), r_sub), comments)
 
 
 def make_smooth_templates(
@@ -117,8 +119,7 @@ def make_smooth_templates(
         if names and name not in names:
             continue
         shape, radius, length = spec["shape"], spec["radius"], spec.get("length", 0.0)
-        vol = 4.0 / 3.0 * math.pi * radius**3 if shape == "sphere" else math.pi * radius**2 * length
-        n = sub_particles_for(vol, mat.r_sub, 0.5)
+        n = sub_particles_for(shape_volume(shape, radius, length), mat.r_sub, 0.5)
         a = smooth_agglomerate(shape, radius, mat.r_sub, n, length, seed=seed, shell_fill=shell_fill, envelope=envelope)
         xyz = a.xyz - a.xyz.mean(0) if shape == "cylinder" else a.xyz
         dst = (
@@ -127,24 +128,20 @@ def make_smooth_templates(
             else Path(out or ".") / f"{name}.txt"
         )
         dst.parent.mkdir(parents=True, exist_ok=True)
-        r = np.full(len(xyz), mat.r_sub)
-        write_spheres(
+        write_template(
             dst,
             xyz,
-            r,
-            template_comments(
-                shape,
-                scale,
-                radius,
-                length,
-                mat.r_sub,
-                len(xyz),
-                a.bond_gap,
-                a.coordination,
-                f"smooth: shell of {a.n_shell} with tops at R + {envelope:g} r_i (shell_fill {shell_fill:g}), "
-                f"random interior, seed {seed} (python -m spdem.scenes templates --structure smooth)",
-            ),
+            mat.r_sub,
+            shape,
+            scale,
+            radius,
+            length,
+            a.bond_gap,
+            a.coordination,
+            f"smooth: shell of {a.n_shell} with tops at R + {envelope:g} r_i (shell_fill {shell_fill:g}), "
+            f"random interior, seed {seed} (python -m spdem.scenes templates --structure smooth)",
         )
+        r = np.full(len(xyz), mat.r_sub)
         m = measure(xyz, r, shape, a.bond_gap, None, radius, length if shape == "cylinder" else None).as_dict()
         m.update(bond_gap=a.bond_gap, n_shell=a.n_shell, envelope=envelope, template=str(dst))
         made[name] = m

@@ -9,7 +9,6 @@ specimen pair are kept and re-used (``python -m spdem.scenes structure --out DIR
 from __future__ import annotations
 
 import json
-import math
 import os
 import statistics
 import time
@@ -17,14 +16,12 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
-from spdem.scenes.material import material, sub_particles_for
+from spdem.scenes.material import material, shape_volume, sub_particles_for
 from spdem.scenes.recipes import PYTHON_RECIPES, RECIPES, build, radial_profile
 from spdem.scenes.registry import get_scene
 from spdem.scenes.sets import template_key
-from spdem.scenes.spheres import measure, read_spheres, write_spheres
-from spdem.scenes.template_library import library_template, template_comments
+from spdem.scenes.spheres import measure, read_spheres
+from spdem.scenes.template_library import library_template, write_template
 from spdem.studies.specimens import measure_specimens
 from spdem.targets import PAPER
 
@@ -54,27 +51,22 @@ def recipe_templates(out: Path, recipe: str, seed: int, scale: str = "paper", sp
     made: dict[str, Any] = {}
     for key, (shape, radius, length) in SHAPES.items():
         if recipe in PYTHON_RECIPES:
-            vol = 4.0 / 3.0 * math.pi * radius**3 if shape == "sphere" else math.pi * radius**2 * length
-            n = sub_particles_for(vol, mat.r_sub, 0.5)
+            n = sub_particles_for(shape_volume(shape, radius, length), mat.r_sub, 0.5)
             t0 = time.time()
             b = build(recipe, shape, radius, mat.r_sub, n, length, seed)
             xyz = b.xyz - b.xyz.mean(0)
             path = out / f"{key}.txt"
-            write_spheres(
+            write_template(
                 path,
                 xyz,
-                np.full(len(xyz), mat.r_sub),
-                template_comments(
-                    shape,
-                    scale,
-                    radius,
-                    length,
-                    mat.r_sub,
-                    len(xyz),
-                    b.bond_gap,
-                    b.coordination,
-                    f"{recipe}: {b.note} (python -m spdem.scenes structure)",
-                ),
+                mat.r_sub,
+                shape,
+                scale,
+                radius,
+                length,
+                b.bond_gap,
+                b.coordination,
+                f"{recipe}: {b.note} (python -m spdem.scenes structure)",
             )
             seconds = round(time.time() - t0, 1)
         else:  # packed: the shipped LIGGGHTS templates (one seed)
