@@ -7,6 +7,7 @@ Reduced scale (r_i = 1.1 mm); sizes cut down where a scene allows it (short cyli
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -18,7 +19,7 @@ from spdem.scenes import render
 from spdem.scenes.spheres import read_spheres
 from spdem.scenes.template_library import measure_agglomerate
 from tests.lmp import read_table
-from tests.scenes.beds import LOADED_39C, TINY_BED
+from tests.scenes.beds import LOADED_39C, SMALL_BED, TINY_BED
 
 
 def run(d: Path, nprocs: int = 1, timeout: float = 600) -> str:
@@ -214,6 +215,27 @@ def test_bed_resumes_in_the_phase_it_was_in(small_bed, tmp_path):
     b, ref = words(out, "BED"), words(ref_out, "BED")
     assert b["time"] <= drag_off + 0.02 + 1e-9, "the final check lasts final_time (0.02 s) from its start"
     assert b["porosity"] == pytest.approx(ref["porosity"], abs=0.003)
+
+
+@pytest.mark.slow
+def test_a_bed_still_sinking_when_its_final_check_ends_is_not_at_rest(small_bed, tmp_path):
+    """The rest verdict is that of the last check. The small bed resumed in its final rest check
+    with a height tolerance no moving bed meets (1e-9 r_i): calm (kinetic energy below the
+    threshold) but the check's time runs out, so it is NOT at rest. (Before: the verdict tested the
+    height again after the loop had moved its reference to the present height, and said at rest.)"""
+    import shutil
+
+    d = tmp_path / "bed"
+    shutil.copytree(small_bed, d)
+    render("bed_generation", {**SMALL_BED, "h_tol": 1e-9}, d)
+    (d / "done.json").unlink()
+    r = run_dir(d, nprocs=1, timeout=600)
+    assert r.ok and r.resumed, r.message
+    out = (d / "run.out").read_text()
+    b = words(out, "BED")
+    assert b["ke_ratio"] < 1e-3, "calm: only the height test can fail"
+    assert re.search(r"^SETTLED NOT at rest \(final_time reached\)", out, re.M), out[-2000:]
+    assert not re.search(r"^SETTLED at rest", out, re.M)
 
 
 def test_bed_porosity_is_eq6_of_the_highest_top(liggghts, tmp_path):
