@@ -279,6 +279,48 @@ def test_bed_porosity_is_eq6_of_the_highest_top(liggghts, tmp_path):
     assert b["porosity"] == pytest.approx(expected, abs=1e-5)
 
 
+def _window_steps(porosity: np.ndarray, window: int, min_checks: int) -> tuple[int, float]:
+    """From a loaded bed's porosity at checks 1, 2, ... (row k = check k): the first check n at which
+    the whole window (the last ``window`` checks before it) is not within a tolerance that the newest
+    ``window - 1`` of them are within, no earlier check being steady at it; (n, that tolerance)."""
+    for n in range(max(window, min_checks) + 1, len(porosity) + 1):
+        d = np.abs(porosity[n - 1] - porosity[n - 1 - np.arange(1, window + 1)])
+        if d[-1] <= d[:-1].max():
+            continue
+        tol = 0.5 * (d[:-1].max() + d[-1])
+        earlier = [
+            np.abs(porosity[m - 1] - porosity[m - 1 - np.arange(1, window + 1)]).max() < tol
+            for m in range(max(window, min_checks) + 1, n)
+        ]
+        if not any(earlier):
+            return n, float(tol)
+    raise AssertionError(f"no check where only the oldest of the window differs: {porosity}")
+
+
+@pytest.mark.slow
+def test_the_steady_verdict_is_the_whole_windows(small_bed, tmp_path):
+    """A loaded bed ends at max_time just where its last 3 checks are within steady_tol of the newest
+    porosity and the 4th is not: NOT steady (the window is 4 checks). The tolerance and the end are
+    read from the same bed run first with a tolerance none meets (both runs follow the same path).
+    (Before: the verdict tested the window again after the loop had shifted it by one: 3 checks.)"""
+    a, b = tmp_path / "a", tmp_path / "b"
+    render("bed_compression", {"bed": str(small_bed), **LOADED_39C, "steady_tol": 1e-9, "max_time": 0.05}, a)
+    assert "STEADY NOT reached" in run(a)
+    ctx = json.loads((a / "manifest.json").read_text())["context"]
+    t = read_table(a / "bed_compression.txt")
+    assert np.allclose(t["time_load"] / ctx["check_time"], np.arange(1, len(t["time_load"]) + 1)), "a row per check"
+    n, tol = _window_steps(t["porosity"], ctx["window_checks"], ctx["min_checks"])
+    render(
+        "bed_compression",
+        {"bed": str(small_bed), **LOADED_39C, "steady_tol": tol, "max_time": (n - 0.25) * ctx["check_time"]},
+        b,
+    )
+    out = run(b)
+    tb = read_table(b / "bed_compression.txt")
+    assert len(tb["porosity"]) == n and tb["porosity"][-1] == pytest.approx(t["porosity"][n - 1], abs=1e-12)
+    assert re.search(r"^STEADY NOT reached", out, re.M), (n, tol, out[-1500:])
+
+
 @pytest.mark.slow
 def test_loaded_plate_goes_down_and_stops(small_bed, tmp_path):
     render("bed_compression", {"bed": str(small_bed), **LOADED_39C}, tmp_path)
