@@ -215,6 +215,16 @@ def test_bed_resumes_in_the_phase_it_was_in(small_bed, tmp_path):
     b, ref = words(out, "BED"), words(ref_out, "BED")
     assert b["time"] <= drag_off + 0.02 + 1e-9, "the final check lasts final_time (0.02 s) from its start"
     assert b["porosity"] == pytest.approx(ref["porosity"], abs=0.003)
+    # its first check compares the height with the height at the restart, one check before it (as
+    # every check of the uninterrupted run compares with the one before), not with none: a resumed
+    # final check is not one check shorter. The uninterrupted run's table brackets that height.
+    r = words(out, "REST_REFERENCE")
+    times, surface = t["time"][: back[0] + 1], t["surface"][: back[0] + 1]
+    assert r["time"] > drag_off, "the restart is after the final check's start"
+    i = np.flatnonzero(times <= r["time"])[-1]
+    assert times[i + 1] > r["time"], "a row of the uninterrupted run after the restart"
+    lo, hi = sorted((surface[i], surface[i + 1]))
+    assert lo - 1e-9 <= r["surface"] <= hi + 1e-9, (r, lo, hi)
 
 
 @pytest.mark.slow
