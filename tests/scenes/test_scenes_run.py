@@ -213,7 +213,8 @@ def test_bed_resumes_in_the_phase_it_was_in(small_bed, tmp_path):
     assert "DRAG_OFF" not in out, "the drag was applied again after the resume"
     assert "SETTLED at rest" in out
     b, ref = words(out, "BED"), words(ref_out, "BED")
-    assert b["time"] <= drag_off + 0.02 + 1e-9, "the final check lasts final_time (0.02 s) from its start"
+    final_time = json.loads((d / "manifest.json").read_text())["parameters"]["final_time"]
+    assert b["time"] <= drag_off + final_time + 1e-9, "the final check lasts at most final_time from its start"
     assert b["porosity"] == pytest.approx(ref["porosity"], abs=0.003)
     # its first check compares the height with the height at the restart, one check before it (as
     # every check of the uninterrupted run compares with the one before), not with none: a resumed

@@ -158,7 +158,13 @@ class BedGeneration(Scene):
         ),
         "check_time": Param(0.005, "interval of the rest check and of the table (s)", positive=True, unit="s"),
         "max_time": Param(1.0, "longest settling time before the final rest check (s)", positive=True, unit="s"),
-        "final_time": Param(0.02, "longest final rest check without drag (s)", positive=True, unit="s"),
+        "final_time": Param(
+            0.06,
+            "longest final rest check without drag (s; measured: the paper-scale gas bed came to rest 35 ms "
+            "after its drag came off, docs/structure.md)",
+            positive=True,
+            unit="s",
+        ),
         "restart_time": Param(0.02, "periodic restart files every this (s) for resuming", nonneg=True, unit="s"),
         "surface_cell": Param(
             None,
