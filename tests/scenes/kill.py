@@ -16,15 +16,17 @@ exit 1
 """
 
 
-def kill_at_loop(deck: Path, loop: str | None = None) -> None:
+def kill_at_loop(deck: Path, loop: str | None = None, when: str = "") -> None:
     """Make the deck kill itself when it first reaches the check loop ``loop`` (a label, e.g.
-    ``rigid_drag_loop``; default: its first ``*_loop`` label), on a run with ``resume`` 0."""
+    ``rigid_drag_loop``; default: its first ``*_loop`` label), on a run with ``resume`` 0; ``when``:
+    a further condition of the deck's (e.g. ``$(v_t) > $(v_t_final+0.012)``: later in the loop)."""
     lines = deck.read_text().splitlines()
     i = next(
         k
         for k, ln in enumerate(lines)
         if ln.startswith("label") and (ln.split()[1] == loop if loop else ln.split()[1].endswith("_loop"))
     )
-    lines.insert(i + 1, 'if "${resume} == 0" then "shell sh kill_liggghts.sh"')
+    cond = "${resume} == 0" + (f" && {when}" if when else "")
+    lines.insert(i + 1, f'if "{cond}" then "shell sh kill_liggghts.sh"')
     deck.write_text("\n".join(lines) + "\n")
     (deck.parent / "kill_liggghts.sh").write_text(KILL_SCRIPT)

@@ -130,3 +130,26 @@ def test_a_killed_rigid_settling_resumes_in_its_phase(rigid_bed, tmp_path, loop,
     b, rb = _words(out, "BED"), _words(ref, "BED")
     assert b["intact"] == rb["intact"] and b["broken"] == rb["broken"] == 0
     assert b["porosity"] == pytest.approx(rb["porosity"], abs=RESUME_POROSITY_TOL), (b, rb)
+
+
+@pytest.mark.slow
+def test_a_killed_brief_relaxation_keeps_its_time_limit(tmp_path):
+    """rigid_relax=brief, killed in its final rest check: the resumed run keeps the check's start
+    (t_final in bed_phase.in) and so its end, at most final_time after it (before: each resume wrote
+    t_final again, so the check's limit moved on with every interruption)."""
+    values = {**SMALL_BED, "settle": "rigid", "rigid_relax": "brief", "final_time": 0.02}
+    render("bed_generation", values, tmp_path)
+    # killed 0.012 s into the check: a periodic restart file (every 0.01 s) lies after its start
+    kill_at_loop(tmp_path / "in.bed_generation", "settle_loop", when="$(v_t) > $(v_t_final+0.012)")
+    first = run_dir(tmp_path, nprocs=1, timeout=1800)
+    assert first.rc == -9, first.message
+    phase = (tmp_path / "bed_phase.in").read_text()
+    assert "phase equal 2" in phase
+    second = run_dir(tmp_path, nprocs=1, timeout=1800)
+    assert second.ok and second.resumed, second.message
+    assert (tmp_path / "bed_phase.in").read_text() == phase, "t_final kept"
+    t_final = float(re.search(r"t_final equal (\S+)", phase).group(1))
+    out = (tmp_path / "run.out").read_text()
+    assert _words(out, "REST_REFERENCE")["time"] > t_final, "resumed from a restart inside the check"
+    # the limit is tested before each check's chunk: the last may end one check past it
+    assert _words(out, "BED")["time"] <= t_final + values["final_time"] + SMALL_BED["check_time"] + 1e-9
