@@ -40,3 +40,30 @@ def test_an_interrupted_run_is_costed_over_its_calls(tmp_path: Path, monkeypatch
     assert info["ok"] and info["cpu"] == pytest.approx(12.0) and info["calls"] == 2 and info["nprocs"] == 2
     assert "resume" not in calls[1] or calls[1]["resume"], "the second call resumes the run"
     assert compare._run(tmp_path, 60.0, 2) == info and len(calls) == 2, "a finished run is not run again"
+
+
+def test_sigterm_ends_the_call_and_still_costs_it(tmp_path: Path) -> None:
+    """SIGTERM (a session's end, `kill PID`) to the script: its run is ended and its cost.json
+    written, exit 143 (before: Python's default SIGTERM left no cost.json and the LIGGGHTS ranks
+    running as orphans)."""
+    import subprocess
+    import sys
+
+    snippet = f"""
+import importlib.util, os, signal, sys, time
+sys.argv = ["bed_settle_compare.py", "--out", {str(tmp_path / "out")!r}, "--md", {str(tmp_path / "t.md")!r}]
+spec = importlib.util.spec_from_file_location("c", {str(ROOT / "benchmarks" / "bed_settle_compare.py")!r})
+c = importlib.util.module_from_spec(spec); spec.loader.exec_module(c)
+from spdem.running import runner
+def fake_run_dir(d, **kw):
+    os.kill(os.getpid(), signal.SIGTERM)
+    time.sleep(30)
+runner.run_dir = fake_run_dir
+sys.exit(c.main())
+"""
+    p = subprocess.run([sys.executable, "-c", snippet], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 143, p.stderr[-2000:]
+    costs = list((tmp_path / "out").rglob("cost.json"))
+    assert len(costs) == 1, p.stderr[-2000:]
+    info = json.loads(costs[0].read_text())
+    assert info["calls"] == 1 and not info["ok"]
