@@ -106,11 +106,11 @@ def main() -> int:
     ap.add_argument("--timeout", type=float, default=3600.0, help="s per call of one run (it resumes on the next call)")
     ap.add_argument("--np", type=int, default=1, help="MPI ranks per run")
     args = ap.parse_args()
+
+    sys.path.insert(0, str(ROOT / "postprocess"))
     from spdem.running.runner import install_signal_handlers
 
     install_signal_handlers()  # SIGTERM ends the LIGGGHTS runs and still writes their cost.json
-
-    sys.path.insert(0, str(ROOT / "postprocess"))
     from spdem.measurements.run_numbers import bed_case
     from spdem.scenes.render import render
 
